@@ -1,0 +1,22 @@
+"""The interface both engines implement: per cascade, fields at t and one foam lattice step."""
+
+from typing import Protocol
+
+import numpy as np
+
+from whitecap.foam import FoamMix
+
+
+class Backend(Protocol):
+    name: str
+    dtype: type
+
+    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None) -> dict[str, np.ndarray]:
+        """The requested outputs of one cascade at time t (foam blended from the accumulators by mix)."""
+        ...
+
+    def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
+        """One foam lattice step at time t: accumulator c skips, continues or restarts by modes[c]."""
+        ...
+
+    def close(self) -> None: ...

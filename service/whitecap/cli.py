@@ -1,0 +1,56 @@
+"""The `whitecap` command: subcommands live in their own modules, each with configure() and run()."""
+
+import argparse
+import importlib
+import sys
+
+from pydantic import ValidationError
+
+from whitecap.config import ConfigError, describe_validation_error
+from whitecap.runtime import KernelBuildError, NoDeviceError
+
+COMMANDS = {
+    "info": ("whitecap.commands.info", "OpenCL platforms and devices, the one used and why, the kernel cache"),
+    "demo": ("whitecap.commands.demo", "compute a few frames and print the sea report and timings"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="whitecap", description="Spectral FFT ocean waves on OpenCL.")
+    parser.add_argument("--version", action="version", version=f"whitecap {_version()}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, (module, help_text) in COMMANDS.items():
+        command = sub.add_parser(name, help=help_text, description=help_text)
+        importlib.import_module(module).configure(command)
+        command.set_defaults(module=module)
+    return parser
+
+
+def _version() -> str:
+    from whitecap import __version__
+
+    return __version__
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(importlib.import_module(args.module).run(args) or 0)
+    except (ConfigError, NoDeviceError, ValueError) as error:
+        return fail(str(error).splitlines()[0])
+    except ValidationError as error:
+        return fail(describe_validation_error(error))
+    except KernelBuildError as error:
+        print(f"whitecap: error: {error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        return 130
+
+
+def fail(message: str) -> int:
+    print(f"whitecap: error: {message}", file=sys.stderr)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,90 @@
+"""Which real spectral fields each output needs, and how they pair into complex transforms.
+
+Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md).
+The codes are shared with kernels/evolve.cl (spectral_multiplier).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+# code: field   (spectral multiplier on h~)
+FIELDS = {
+    "h": 0,  # 1
+    "dx": 1,  # i kx / k
+    "dy": 2,  # i ky / k
+    "hx": 3,  # i kx
+    "hy": 4,  # i ky
+    "dxx": 5,  # -kx^2 / k
+    "dyy": 6,  # -ky^2 / k
+    "dxy": 7,  # -kx ky / k  (= d/dy Dx = d/dx Dy)
+}
+DISPLACEMENT = ("h", "dx", "dy")
+SLOPES = ("hx", "hy")
+STRAIN = ("dxx", "dyy", "dxy")
+
+
+def required_fields(outputs: frozenset[str], normals: str, chop: float) -> tuple[str, ...]:
+    """Fields in FIELDS order that the requested outputs need; nothing more."""
+    spectral = normals == "spectral"
+    choppy = chop > 0.0
+    need: set[str] = set()
+    if "height" in outputs:
+        need.add("h")
+    if "displacement" in outputs:
+        need.update(DISPLACEMENT)
+    if "normal" in outputs:
+        if spectral:
+            need.update(SLOPES)
+            if choppy:
+                need.update(STRAIN)
+        else:
+            need.update(DISPLACEMENT if choppy else ("h",))
+    if {"jacobian", "foam"} & outputs and choppy:
+        need.update(STRAIN if spectral else ("dx", "dy"))
+    return tuple(name for name in FIELDS if name in need)
+
+
+@dataclass(frozen=True)
+class Packing:
+    """Fields packed two per complex plane: plane p holds pairs[p] as (real, imag)."""
+
+    pairs: tuple[tuple[str, str | None], ...]
+
+    @classmethod
+    def of(cls, fields: tuple[str, ...]) -> "Packing":
+        padded = list(fields) + ([None] if len(fields) % 2 else [])
+        return cls(tuple((padded[i], padded[i + 1]) for i in range(0, len(padded), 2)))
+
+    @property
+    def planes(self) -> int:
+        return len(self.pairs)
+
+    def codes(self) -> np.ndarray:
+        """(planes, 2) int32 field codes, -1 for an empty imaginary half."""
+        return np.array([[FIELDS[a], FIELDS[b] if b else -1] for a, b in self.pairs], np.int32).reshape(-1, 2)
+
+    def slots(self) -> np.ndarray:
+        """(8,) int32: for each field code, 2*plane + (0 real | 1 imag), or -1 when absent."""
+        table = np.full(len(FIELDS), -1, np.int32)
+        for plane, pair in enumerate(self.pairs):
+            for half, name in enumerate(pair):
+                if name:
+                    table[FIELDS[name]] = 2 * plane + half
+        return table
+
+
+def spectral_multiplier(name: str, kx: np.ndarray, ky: np.ndarray) -> np.ndarray:
+    """Float64 multiplier on h~(k) that gives the field's spectrum (MATH.md signs)."""
+    k = np.hypot(kx, ky)
+    inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
+    return {
+        "h": np.ones_like(k, dtype=complex),
+        "dx": 1j * kx * inv_k,
+        "dy": 1j * ky * inv_k,
+        "hx": 1j * kx,
+        "hy": 1j * ky,
+        "dxx": -kx * kx * inv_k + 0j,
+        "dyy": -ky * ky * inv_k + 0j,
+        "dxy": -kx * ky * inv_k + 0j,
+    }[name]

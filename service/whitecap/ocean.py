@@ -1,0 +1,135 @@
+"""Ocean: a sea state on a grid, computed per frame by a chosen backend."""
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from whitecap.backend import Backend
+from whitecap.foam import FoamClock
+from whitecap.plan import OceanPlan, build_plan
+from whitecap.report import SeaReport, sea_report
+from whitecap.sea import SeaState
+from whitecap.settings import OceanSettings, parse_outputs
+
+
+@dataclass(frozen=True)
+class Frame:
+    """The outputs of one time step; arrays indexed [iy, ix], x and y horizontal, z up."""
+
+    t: float
+    index: int
+    cascades: tuple[dict[str, np.ndarray], ...]
+    patches: tuple[float, ...]
+    outputs: frozenset[str] = field(default_factory=frozenset)
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        if name in ("height", "displacement", "normal", "jacobian", "foam"):
+            try:
+                return self.cascades[0][name]
+            except KeyError:
+                raise AttributeError(f"{name} was not among the requested outputs {sorted(self.outputs)}") from None
+        raise AttributeError(name)
+
+    def cascade(self, index: int) -> dict[str, np.ndarray]:
+        return self.cascades[index]
+
+    def sample(self, name: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """An output at world positions, summed over cascades: bilinear on each periodic tile."""
+        total = 0.0
+        for fields, patch in zip(self.cascades, self.patches):
+            total = total + bilinear(fields[name], patch, np.asarray(x, float), np.asarray(y, float))
+        return np.asarray(total)
+
+
+def bilinear(tile: np.ndarray, patch: float, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    n = tile.shape[0]
+    u, v = np.mod(x, patch) * (n / patch), np.mod(y, patch) * (n / patch)
+    i0, j0 = np.floor(u).astype(int) % n, np.floor(v).astype(int) % n
+    fu, fv = u - np.floor(u), v - np.floor(v)
+    i1, j1 = (i0 + 1) % n, (j0 + 1) % n
+    if tile.ndim == 3:
+        fu, fv = fu[..., None], fv[..., None]
+    top = tile[j0, i0] * (1 - fu) + tile[j0, i1] * fu
+    bottom = tile[j1, i0] * (1 - fu) + tile[j1, i1] * fu
+    return top * (1 - fv) + bottom * fv
+
+
+class Ocean:
+    def __init__(
+        self,
+        sea: SeaState,
+        size: int = 256,
+        patch: float = 1000.0,
+        seed: int = 0,
+        chop: float = 1.0,
+        cascades: int = 1,
+        backend: str = "opencl",
+        device: str | None = None,
+        **settings: Any,
+    ) -> None:
+        self.settings = OceanSettings(size=size, patch=patch, seed=seed, chop=chop, cascades=cascades, **settings)
+        self.sea = sea
+        self.plan: OceanPlan = build_plan(sea, self.settings)
+        self.backend: Backend = make_backend(backend, self.plan, device)
+        self.clock = FoamClock(self.settings.foam)
+        self._foam_done: list[int | None] = [None] * len(self.plan.cascades)
+        self._frames = 0
+
+    @classmethod
+    def from_settings(cls, sea: SeaState, settings: OceanSettings, backend: str = "opencl",
+                      device: str | None = None) -> "Ocean":
+        return cls(sea, backend=backend, device=device, **settings.model_dump())
+
+    @property
+    def patches(self) -> tuple[float, ...]:
+        return tuple(c.patch for c in self.plan.cascades)
+
+    def report(self) -> SeaReport:
+        return sea_report(self.plan)
+
+    def frame(
+        self, t: float, outputs: tuple[str, ...] | str = ("height",), cascades: tuple[int, ...] | None = None,
+        index: int | None = None,
+    ) -> Frame:
+        wanted = parse_outputs(outputs)
+        chosen = tuple(range(len(self.plan.cascades))) if cascades is None else tuple(cascades)
+        if not np.isfinite(t):
+            raise ValueError(f"t must be a finite time in seconds, got {t!r}")
+        if any(not 0 <= c < len(self.plan.cascades) for c in chosen):
+            raise ValueError(f"cascades must be indices below {len(self.plan.cascades)}, got {chosen!r}")
+        results = []
+        for c in chosen:
+            mix = self._advance_foam(c, t) if "foam" in wanted else None
+            results.append(self.backend.compute(c, float(t), wanted, mix))
+        self._frames += 1
+        frame_index = self._frames - 1 if index is None else index
+        return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted)
+
+    def _advance_foam(self, cascade: int, t: float):
+        target = self.clock.lattice(t)
+        for step in self.clock.steps(self._foam_done[cascade], target):
+            self.backend.accumulate_foam(cascade, step.time, step.modes)
+        self._foam_done[cascade] = target
+        return self.clock.mix(t)
+
+    def close(self) -> None:
+        self.backend.close()
+
+    def __enter__(self) -> "Ocean":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def make_backend(name: str, plan: OceanPlan, device: str | None) -> Backend:
+    if name == "reference":
+        from whitecap.reference import ReferenceBackend
+
+        return ReferenceBackend(plan)
+    if name == "opencl":
+        from whitecap.opencl import OpenCLBackend
+
+        return OpenCLBackend(plan, device)
+    raise ValueError(f"backend must be 'opencl' or 'reference', got {name!r}")

@@ -1,0 +1,75 @@
+"""Float64 NumPy engine: the reference every OpenCL kernel is checked against, and a usable backend."""
+
+import math
+
+import numpy as np
+
+from whitecap import surface
+from whitecap.fields import required_fields, spectral_multiplier
+from whitecap.foam import CONTINUE, RESTART, FoamClock, FoamMix
+from whitecap.plan import CascadePlan, OceanPlan
+
+
+TWO_PI = 2.0 * math.pi
+
+
+def reduced_phase(omega: np.ndarray, t: float) -> np.ndarray:
+    """omega t folded into [-pi, pi] by three rounded double operations (the same as kernels/evolve.cl)."""
+    x = omega * t
+    return x - np.rint(x * (1.0 / TWO_PI)) * TWO_PI
+
+
+def height_spectrum(c: CascadePlan, t: float) -> np.ndarray:
+    """h~(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}, phase reduced in double (MATH.md)."""
+    rotor = np.exp(-1j * reduced_phase(c.omega, t))
+    return c.h0 * rotor + c.h0_minus_conj * np.conj(rotor)
+
+
+def synthesise(spectrum: np.ndarray) -> np.ndarray:
+    """h(x) = sum_k h~(k) e^{ik.x}: the unnormalised inverse DFT."""
+    return np.fft.ifft2(spectrum) * spectrum.size
+
+
+class ReferenceBackend:
+    name = "reference"
+    dtype = np.float64
+
+    def __init__(self, plan: OceanPlan) -> None:
+        self.plan = plan
+        self.settings = plan.settings
+        n = self.settings.size
+        self.foam = [[np.zeros((n, n)), np.zeros((n, n))] for _ in plan.cascades]
+        self.decay = FoamClock(self.settings.foam).decay_per_step
+
+    def fields(self, cascade: int, t: float, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+        c = self.plan.cascades[cascade]
+        spectrum = height_spectrum(c, t)
+        return {name: synthesise(spectral_multiplier(name, c.kx, c.ky) * spectrum).real for name in names}
+
+    def _fields_for(self, cascade: int, t: float, outputs: frozenset[str]) -> dict[str, np.ndarray]:
+        s = self.settings
+        names = required_fields(outputs, s.normals, s.chop)
+        return self.fields(cascade, t, names) or {"h": np.zeros((s.size, s.size))}
+
+    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None) -> dict[str, np.ndarray]:
+        s = self.settings
+        f = self._fields_for(cascade, t, outputs)
+        foam = (mix, *self.foam[cascade], s.foam.threshold, s.foam.saturation) if mix else None
+        spacing = self.plan.cascades[cascade].spacing
+        return surface.assemble(f, outputs, s.chop, spacing, s.normals == "spectral", foam)
+
+    def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
+        s = self.settings
+        f = self._fields_for(cascade, t, frozenset({"jacobian"}))
+        spacing = self.plan.cascades[cascade].spacing
+        source = surface.foam_source(
+            surface.jacobian(f, s.chop, spacing, s.normals == "spectral"), s.foam.threshold, s.foam.saturation
+        )
+        for c, mode in enumerate(modes):
+            if mode == CONTINUE:
+                self.foam[cascade][c] = self.decay * self.foam[cascade][c] + (1.0 - self.decay) * source
+            elif mode == RESTART:
+                self.foam[cascade][c] = (1.0 - self.decay) * source
+
+    def close(self) -> None:
+        pass

@@ -1,0 +1,141 @@
+"""The OpenCL host runtime: device choice, context and queue, program builds and their cache."""
+
+import os
+from dataclasses import dataclass
+from functools import cached_property
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+import pyopencl as cl
+
+KERNEL_SOURCES = ("evolve.cl", "fft.cl", "normals.cl", "foam.cl", "surface.cl")
+
+
+class NoDeviceError(RuntimeError):
+    pass
+
+
+class KernelBuildError(RuntimeError):
+    def __init__(self, files: tuple[str, ...], options: list[str], log: str) -> None:
+        super().__init__(f"building {', '.join(files)} with {' '.join(options)} failed:\n{log}")
+        self.files, self.options, self.log = files, options, log
+
+
+def kernel_dir() -> Path:
+    """The folder of the installed .cl sources and headers (package data of whitecap.kernels)."""
+    return Path(str(resources.files("whitecap.kernels")))
+
+
+def cache_dir() -> Path:
+    if "WHITECAP_CACHE_DIR" in os.environ:
+        return Path(os.environ["WHITECAP_CACHE_DIR"])
+    base = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache"))
+    return base / "whitecap" / "kernels"
+
+
+@dataclass(frozen=True)
+class DeviceInfo:
+    index: str  # "platform:device"
+    platform: str
+    name: str
+    kind: str  # "gpu" | "cpu" | "other"
+    fp64: bool
+    device: cl.Device
+
+    @property
+    def label(self) -> str:
+        return f"{self.index} {self.name} ({self.platform}, {self.kind}{', fp64' if self.fp64 else ''})"
+
+
+def _kind(device: cl.Device) -> str:
+    if device.type & cl.device_type.GPU:
+        return "gpu"
+    return "cpu" if device.type & cl.device_type.CPU else "other"
+
+
+def list_devices() -> list[DeviceInfo]:
+    try:
+        platforms = cl.get_platforms()
+    except cl.Error:
+        return []
+    found = []
+    for p, platform in enumerate(platforms):
+        try:
+            devices = platform.get_devices()
+        except cl.Error:
+            continue
+        for d, device in enumerate(devices):
+            fp64 = bool(device.double_fp_config) or "cl_khr_fp64" in device.extensions
+            found.append(DeviceInfo(f"{p}:{d}", platform.name, device.name.strip(), _kind(device), fp64, device))
+    return found
+
+
+def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
+    """The device to use and why. spec (or WHITECAP_DEVICE): "P:D", "gpu", "cpu" or part of a name."""
+    spec = spec or os.environ.get("WHITECAP_DEVICE") or None
+    found = list_devices()
+    if not found:
+        raise NoDeviceError(
+            "no OpenCL device found: install an OpenCL driver, e.g. `pip install pocl-binary-distribution`"
+        )
+    usable = [d for d in found if d.fp64]
+    if spec is None:
+        for kind in ("gpu", "cpu", "other"):
+            for d in usable:
+                if d.kind == kind:
+                    return d, f"default: the first {kind} device with fp64"
+        raise NoDeviceError(_no_fp64(found))
+    wanted = spec.strip().lower()
+    for d in found:
+        if wanted in (d.index, d.kind) or wanted in d.name.lower() or wanted in d.platform.lower():
+            if not d.fp64:
+                raise NoDeviceError(_no_fp64([d]))
+            return d, f"chosen by device={spec!r}"
+    labels = "; ".join(d.label for d in found)
+    raise NoDeviceError(f"device={spec!r} matches no OpenCL device; found: {labels}")
+
+
+def _no_fp64(devices: list[DeviceInfo]) -> str:
+    labels = "; ".join(d.label for d in devices)
+    return f"whitecap needs an OpenCL device with fp64 for the double-precision wave phase; found: {labels}"
+
+
+class Runtime:
+    """One context and in-order queue on one device, with its built programs."""
+
+    def __init__(self, info: DeviceInfo) -> None:
+        self.info = info
+        self.context = cl.Context([info.device])
+        self.queue = cl.CommandQueue(self.context)
+        self._programs: dict[tuple, cl.Program] = {}
+
+    def program(self, defines: dict[str, int]) -> cl.Program:
+        key = tuple(sorted(defines.items()))
+        if key not in self._programs:
+            self._programs[key] = self._build(defines)
+        return self._programs[key]
+
+    def _build(self, defines: dict[str, int]) -> cl.Program:
+        folder = kernel_dir()
+        source = "\n".join((folder / name).read_text() for name in KERNEL_SOURCES)
+        options = [f"-I{folder}", *(f"-D{k}={v}" for k, v in sorted(defines.items()))]
+        cache = cache_dir()
+        cache.mkdir(parents=True, exist_ok=True)
+        try:
+            return cl.Program(self.context, source).build(options=options, cache_dir=str(cache))
+        except cl.RuntimeError as error:
+            raise KernelBuildError(KERNEL_SOURCES, options, str(error)) from None
+
+    def upload(self, array: np.ndarray) -> cl.Buffer:
+        flags = cl.mem_flags.READ_ONLY | cl.mem_flags.COPY_HOST_PTR
+        return cl.Buffer(self.context, flags, hostbuf=np.ascontiguousarray(array))
+
+    def zeros(self, nbytes: int) -> cl.Buffer:
+        buffer = cl.Buffer(self.context, cl.mem_flags.READ_WRITE, max(nbytes, 4))
+        cl.enqueue_fill_buffer(self.queue, buffer, np.uint8(0), 0, max(nbytes, 4))
+        return buffer
+
+    @cached_property
+    def driver(self) -> str:
+        return self.info.device.driver_version

@@ -1,0 +1,82 @@
+"""Grid, output and foam settings of an ocean (not physics: the sea state lives in whitecap.sea)."""
+
+import math
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+OUTPUTS = ("height", "displacement", "normal", "jacobian", "foam")
+Output = Literal["height", "displacement", "normal", "jacobian", "foam"]
+NormalsMethod = Literal["spectral", "finite-difference"]
+
+# Successive cascade patches shrink by this irrational ratio, so their tilings never line up.
+CASCADE_RATIO = 1.0 + math.sqrt(19.0)
+
+
+class FoamSettings(BaseModel):
+    """Foam = Jacobian source accumulated on a fixed time lattice with exponential decay."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    decay: float = Field(1.5, gt=0.0, le=60.0, description="e-folding time of foam, s")
+    step: float = Field(0.25, gt=0.0, le=10.0, description="lattice step of the accumulation, s")
+    threshold: float = Field(0.5, ge=-2.0, le=2.0, description="Jacobian below which foam starts")
+    saturation: float = Field(-0.2, ge=-4.0, le=2.0, description="Jacobian at which the source is 1")
+    warmup: float = Field(6.0, gt=0.0, le=100.0, description="history kept, in decay times")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "FoamSettings":
+        if not self.saturation < self.threshold:
+            raise ValueError("foam.saturation must be below foam.threshold")
+        return self
+
+
+class OceanSettings(BaseModel):
+    """Everything about an ocean that is not the sea state."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    size: int = Field(256, ge=16, le=4096, description="samples per side N, a power of two")
+    patch: float = Field(1000.0, ge=0.01, le=1.0e6, description="side of the largest patch, m")
+    seed: int = Field(0, ge=0, lt=2**63)
+    chop: float = Field(1.0, ge=0.0, le=3.0, description="choppiness lambda")
+    cascades: int = Field(1, ge=1, le=4)
+    cascade_patches: tuple[float, ...] | None = Field(
+        None, description="explicit patch sides, largest first (overrides patch and cascades)"
+    )
+    normals: NormalsMethod = "spectral"
+    foam: FoamSettings = FoamSettings()
+
+    @field_validator("size")
+    @classmethod
+    def _power_of_two(cls, n: int) -> int:
+        if n & (n - 1):
+            raise ValueError(f"size must be a power of two from 16 to 4096, got {n}")
+        return n
+
+    @field_validator("cascade_patches")
+    @classmethod
+    def _patches(cls, patches: tuple[float, ...] | None) -> tuple[float, ...] | None:
+        if patches is None:
+            return None
+        if not 1 <= len(patches) <= 4:
+            raise ValueError("cascade_patches takes 1 to 4 patch sides")
+        if any(not (0.01 <= p <= 1.0e6) for p in patches):
+            raise ValueError("cascade_patches must each lie in [0.01, 1e6] m")
+        if any(b >= a for a, b in zip(patches, patches[1:])):
+            raise ValueError("cascade_patches must be strictly decreasing")
+        return tuple(float(p) for p in patches)
+
+    @property
+    def patches(self) -> tuple[float, ...]:
+        if self.cascade_patches is not None:
+            return self.cascade_patches
+        return tuple(self.patch / CASCADE_RATIO**c for c in range(self.cascades))
+
+
+def parse_outputs(outputs: str | tuple[str, ...] | list[str]) -> frozenset[str]:
+    names = (outputs,) if isinstance(outputs, str) else tuple(outputs)
+    unknown = [name for name in names if name not in OUTPUTS]
+    if unknown or not names:
+        raise ValueError(f"outputs must be a non-empty subset of {OUTPUTS}, got {names!r}")
+    return frozenset(names)

@@ -1,0 +1,95 @@
+"""Each kernel stage against the float64 reference, on every OpenCL device (tolerances from issue 2)."""
+
+import numpy as np
+import pytest
+
+from helpers import rms_angle_degrees, rms_relative
+from whitecap.ocean import Ocean
+from whitecap.sea import SeaState
+from whitecap.settings import OUTPUTS
+
+HEIGHT_RMS = 1e-6  # of sigma_h; measured 1.6e-7 at N=256 on PoCL
+NORMAL_RMS_DEG = 0.01  # measured 5e-6 degrees
+JACOBIAN_ABS = 1e-5  # measured 5e-7
+SEAS = {
+    "jonswap": SeaState(spectrum="jonswap", wind_speed=15.0, fetch=100e3),
+    "phillips": SeaState(spectrum="phillips", wind_speed=20.0, wind_direction=30.0),
+    "tma": SeaState(spectrum="tma", wind_speed=18.0, fetch=60e3, depth=8.0),
+}
+
+
+def pair(device, sea, **kw):
+    settings = {"size": 64, "patch": 500.0, "seed": 11, "chop": 1.2, **kw}
+    return Ocean(sea, backend="reference", **settings), Ocean(sea, backend="opencl", device=device, **settings)
+
+
+def assert_close(a, b):
+    sigma = a.height.std() if "height" in a.outputs else 1.0
+    if "height" in a.outputs:
+        assert b.height.dtype == np.float32
+        assert rms_relative(a.height, b.height, sigma) <= HEIGHT_RMS
+    if "displacement" in a.outputs:
+        assert rms_relative(a.displacement, b.displacement, a.displacement[..., 2].std()) <= HEIGHT_RMS
+    if "normal" in a.outputs:
+        assert rms_angle_degrees(a.normal, b.normal) <= NORMAL_RMS_DEG
+    if "jacobian" in a.outputs:
+        assert np.abs(a.jacobian - b.jacobian).max() <= JACOBIAN_ABS
+    if "foam" in a.outputs:
+        assert np.abs(a.foam - b.foam).max() <= JACOBIAN_ABS
+
+
+@pytest.mark.parametrize("size", [16, 64, 256])
+@pytest.mark.parametrize("normals", ["spectral", "finite-difference"])
+@pytest.mark.parametrize("sea", sorted(SEAS))
+def test_every_output_matches_the_reference(device, size, normals, sea):
+    ref, cl = pair(device, SEAS[sea], size=size, normals=normals)
+    for t in (0.0, 9.5):
+        assert_close(ref.frame(t, OUTPUTS), cl.frame(t, OUTPUTS))
+
+
+@pytest.mark.parametrize("t", [10.0, 1e7, 1e9])
+def test_the_error_does_not_grow_with_time(device, t):
+    ref, cl = pair(device, SEAS["jonswap"], size=128)
+    a, b = ref.frame(t, ("height",)), cl.frame(t, ("height",))
+    assert rms_relative(a.height, b.height, a.height.std()) <= HEIGHT_RMS
+
+
+@pytest.mark.parametrize("outputs", [("height",), ("displacement",), ("normal",), ("jacobian",), ("foam",),
+                                     ("height", "foam"), ("normal", "jacobian")])
+def test_each_output_alone_matches_the_reference(device, outputs):
+    ref, cl = pair(device, SEAS["phillips"])
+    a, b = ref.frame(4.0, outputs), cl.frame(4.0, outputs)
+    assert set(b.cascades[0]) == set(outputs)
+    assert_close(a, b)
+
+
+def test_large_grids_match_the_reference(device):
+    ref, cl = pair(device, SEAS["jonswap"], size=1024, patch=2000.0)
+    assert_close(ref.frame(3.0, OUTPUTS), cl.frame(3.0, OUTPUTS))
+
+
+def test_cascades_match_the_reference(device):
+    ref, cl = pair(device, SEAS["jonswap"], cascades=3, size=32)
+    a, b = ref.frame(2.0, OUTPUTS), cl.frame(2.0, OUTPUTS)
+    for c in range(3):
+        fa, fb = a.cascades[c], b.cascades[c]
+        sigma = fa["height"].std()
+        assert rms_relative(fa["height"], fb["height"], sigma) <= HEIGHT_RMS
+        assert rms_angle_degrees(fa["normal"], fb["normal"]) <= NORMAL_RMS_DEG
+        assert np.abs(fa["jacobian"] - fb["jacobian"]).max() <= JACOBIAN_ABS
+
+
+def test_foam_history_matches_the_reference_over_many_steps(device):
+    ref, cl = pair(device, SeaState(spectrum="jonswap", wind_speed=30.0, fetch=300e3), chop=2.0)
+    for t in np.arange(0.0, 12.0, 0.4):
+        a, b = ref.frame(t, ("foam",)), cl.frame(t, ("foam",))
+        assert np.abs(a.foam - b.foam).max() <= JACOBIAN_ABS
+    assert a.foam.max() > 0.05  # the test sea really foams
+
+
+def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
+    _, cl = pair(device, SEAS["jonswap"])
+    before = cl.backend.launches
+    cl.frame(1.0, ("height",))
+    assert cl.backend.launches - before == 3
+    assert cl.backend._packing(("h",))[0].planes == 1
