@@ -19,8 +19,8 @@ WORK_GROUP = 256
 
 
 def twiddles(size: int) -> np.ndarray:
-    """e^{+2 pi i j / N}, j < N/2, rounded once from float64."""
-    return np.exp(2j * np.pi * np.arange(size // 2) / size).astype(np.complex64)
+    """e^{+2 pi i j / N}, j < N, rounded once from float64."""
+    return np.exp(2j * np.pi * np.arange(size) / size).astype(np.complex64)
 
 
 def packed_h0(h0: np.ndarray, h0_minus_conj: np.ndarray) -> np.ndarray:
@@ -46,9 +46,9 @@ class OpenCLBackend:
         self.runtime = rt = Runtime(info)
         self.plan, self.settings = plan, plan.settings
         n = self.size = self.settings.size
-        wg = min(n // 2, WORK_GROUP)
+        wg = min(n // 4, WORK_GROUP)
         self.work_group = wg
-        self.program = rt.program({"WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_WG": wg, "WC_BPW": n // (2 * wg)})
+        self.program = rt.program({"WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_WG": wg, "WC_BPW": n // (4 * wg)})
         self.rows = self.program.inverse_fft_rows_evolved
         self.columns = self.program.inverse_fft_columns
         self.assemble = self.program.assemble_surface
