@@ -81,3 +81,12 @@ def test_the_height_bound_holds_for_every_frame():
     for t in np.linspace(0.0, 1e5, 9):
         f = o.frame(float(t))
         assert np.abs(sum(c["height"] for c in f.cascades)).max() <= bound
+
+
+def test_a_cascade_subset_keeps_the_cascade_indices():
+    o = Ocean(SEA, size=16, patch=500.0, cascades=3, backend="reference")
+    f = o.frame(1.0, cascades=(2,))
+    assert f.ids == (2,)
+    assert np.array_equal(f.cascade(2)["height"], o.frame(1.0).cascade(2)["height"])
+    with pytest.raises(ValueError):
+        f.cascade(0)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
+from whitecap.ocean import Ocean
 from whitecap.plan import build_plan, cascade_bands, mirrored
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
@@ -73,3 +74,11 @@ def test_loop_period_rounds_omega_to_its_harmonics():
     c = build_plan(sea, OceanSettings(size=32, patch=400.0)).cascades[0]
     harmonic = c.omega / (2 * math.pi / 200.0)
     assert np.allclose(harmonic, np.round(harmonic), atol=1e-9)
+
+
+def test_the_target_hs_is_met_on_average_over_seeds():
+    sea = SeaState(spectrum="pierson-moskowitz", hs=2.5, tp=8.0)
+    variances = [Ocean(sea, size=32, patch=800.0, seed=seed, backend="reference").frame(5.0).height.var()
+                 for seed in range(120)]
+    standard_error = np.std(variances) / math.sqrt(len(variances))
+    assert abs(np.mean(variances) - (2.5 / 4) ** 2) < 4 * standard_error

@@ -22,6 +22,7 @@ class Frame:
     cascades: tuple[dict[str, np.ndarray], ...]
     patches: tuple[float, ...]
     outputs: frozenset[str] = field(default_factory=frozenset)
+    ids: tuple[int, ...] = ()  # the cascade index of each entry of `cascades`
 
     def __getattr__(self, name: str) -> np.ndarray:
         if name in ("height", "displacement", "normal", "jacobian", "foam"):
@@ -32,7 +33,8 @@ class Frame:
         raise AttributeError(name)
 
     def cascade(self, index: int) -> dict[str, np.ndarray]:
-        return self.cascades[index]
+        """The fields of cascade `index` (an index into the ocean's cascades, not into this frame's)."""
+        return self.cascades[(self.ids or tuple(range(len(self.cascades)))).index(index)]
 
     def sample(self, name: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """An output at world positions, summed over cascades: bilinear on each periodic tile."""
@@ -104,7 +106,7 @@ class Ocean:
             results.append(self.backend.compute(c, float(t), wanted, mix))
         self._frames += 1
         frame_index = self._frames - 1 if index is None else index
-        return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted)
+        return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted, chosen)
 
     def _advance_foam(self, cascade: int, t: float):
         target = self.clock.lattice(t)
