@@ -6,7 +6,7 @@ setup:
 	python3 -m venv $(VENV) && $(VENV)/bin/pip install -q -e '.[dev]'
 
 run: setup
-	$(VENV)/bin/whitecap info && $(VENV)/bin/whitecap demo
+	$(VENV)/bin/whitecap serve
 
-test: setup
-	$(VENV)/bin/python -m pytest
+test:
+	bash .ci/run

@@ -32,11 +32,9 @@ inline cfloat spectral_multiplier(int field, float kx, float ky) {
     }
 }
 
-/* Two real fields in one complex spectrum, A + iB; code -1 leaves the imaginary half empty. */
+/* Two real fields in one complex spectrum, A + iB. */
 inline cfloat packed_spectrum(int2 codes, cfloat h, float kx, float ky) {
-    cfloat a = cmul(spectral_multiplier(codes.x, kx, ky), h);
-    if (codes.y < 0) return a;
-    return a + cmul_i(cmul(spectral_multiplier(codes.y, kx, ky), h));
+    return cmul(spectral_multiplier(codes.x, kx, ky), h) + cmul_i(cmul(spectral_multiplier(codes.y, kx, ky), h));
 }
 
 inline float wave_number(int index, float dk) { return dk * (float)(index < WC_N / 2 ? index : index - WC_N); }

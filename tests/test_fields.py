@@ -22,9 +22,11 @@ def test_only_the_fields_an_output_needs_are_transformed(outputs, normals, chop,
     assert required_fields(frozenset(outputs), normals, chop) == expected
 
 
-def test_two_fields_ride_each_complex_plane():
+def test_two_fields_ride_each_complex_plane_in_fixed_pairs():
     packing = Packing.of(("h", "dx", "dy"))
     assert packing.planes == 2
-    assert packing.codes().tolist() == [[0, 1], [2, -1]]
+    assert packing.codes().tolist() == [[0, 1], [2, 3]]
     slots = packing.slots().tolist()
-    assert slots[:3] == [0, 1, 2] and set(slots[3:]) == {-1}
+    assert slots[:4] == [0, 1, 2, 3] and set(slots[4:]) == {-1}
+    assert Packing.of(("dxx", "dyy", "dxy")).pairs == (("hy", "dxx"), ("dyy", "dxy"))
+    assert Packing.of(("h",)).planes == 1 and Packing.of(tuple(FIELDS)).planes == 4

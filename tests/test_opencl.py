@@ -87,6 +87,14 @@ def test_foam_history_matches_the_reference_over_many_steps(device):
     assert a.foam.max() > 0.05  # the test sea really foams
 
 
+@pytest.mark.parametrize("normals", ["spectral", "finite-difference"])
+def test_an_output_is_the_same_bits_whatever_else_is_requested(device, normals):
+    _, cl = pair(device, SEAS["jonswap"], normals=normals)
+    everything = cl.frame(6.0, OUTPUTS)
+    for name in ("height", "displacement", "normal", "jacobian"):
+        assert np.array_equal(cl.frame(6.0, (name,)).cascades[0][name], everything.cascades[0][name]), name
+
+
 def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
     _, cl = pair(device, SEAS["jonswap"])
     before = cl.backend.launches

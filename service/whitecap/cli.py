@@ -12,6 +12,10 @@ from whitecap.runtime import KernelBuildError, NoDeviceError
 COMMANDS = {
     "info": ("whitecap.commands.info", "OpenCL platforms and devices, the one used and why, the kernel cache"),
     "demo": ("whitecap.commands.demo", "compute a few frames and print the sea report and timings"),
+    "serve": ("whitecap.server.command", "the compute service: tiles, point queries, WebSocket stream, shared memory"),
+    "bake": ("whitecap.commands.bake", "write an OpenEXR sequence with a manifest, resumable, serial or on Dask"),
+    "bench": ("whitecap.commands.bench", "run time against error for a grid of configurations and the peers"),
+    "render": ("whitecap.commands.render", "one still of the sea: projected grid and the paper's lighting, in NumPy"),
 }
 
 
@@ -36,10 +40,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(importlib.import_module(args.module).run(args) or 0)
+    except ValidationError as error:  # before ValueError, its base class
+        return fail(describe_validation_error(error))
     except (ConfigError, NoDeviceError, ValueError) as error:
         return fail(str(error).splitlines()[0])
-    except ValidationError as error:
-        return fail(describe_validation_error(error))
     except KernelBuildError as error:
         print(f"whitecap: error: {error}", file=sys.stderr)
         return 1

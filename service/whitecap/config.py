@@ -59,7 +59,8 @@ def add_config_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, help="TOML file with [sea] and [ocean] tables")
     for table, model in (("sea", SeaState), ("ocean", OceanSettings)):
         group = parser.add_argument_group(f"{table} ({model.__name__} fields; override --config)")
-        for name, info in model.model_fields.items():
+        for field_name, info in model.model_fields.items():
+            name = info.alias or field_name  # SeaState.hs_input is `hs` in TOML, JSON and flags alike
             kind, choices = _scalar_type(info.annotation)
             if kind is None:
                 continue

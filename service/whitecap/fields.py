@@ -45,32 +45,35 @@ def required_fields(outputs: frozenset[str], normals: str, chop: float) -> tuple
     return tuple(name for name in FIELDS if name in need)
 
 
+# Fixed pairs, so that a field's bits never depend on what else a frame asked for.
+PAIRS = (("h", "dx"), ("dy", "hx"), ("hy", "dxx"), ("dyy", "dxy"))
+
+
 @dataclass(frozen=True)
 class Packing:
     """Fields packed two per complex plane: plane p holds pairs[p] as (real, imag)."""
 
-    pairs: tuple[tuple[str, str | None], ...]
+    pairs: tuple[tuple[str, str], ...]
 
     @classmethod
     def of(cls, fields: tuple[str, ...]) -> "Packing":
-        padded = list(fields) + ([None] if len(fields) % 2 else [])
-        return cls(tuple((padded[i], padded[i + 1]) for i in range(0, len(padded), 2)))
+        """The fixed pairs that hold any of the fields."""
+        return cls(tuple(pair for pair in PAIRS if set(pair) & set(fields)))
 
     @property
     def planes(self) -> int:
         return len(self.pairs)
 
     def codes(self) -> np.ndarray:
-        """(planes, 2) int32 field codes, -1 for an empty imaginary half."""
-        return np.array([[FIELDS[a], FIELDS[b] if b else -1] for a, b in self.pairs], np.int32).reshape(-1, 2)
+        """(planes, 2) int32 field codes."""
+        return np.array([[FIELDS[a], FIELDS[b]] for a, b in self.pairs], np.int32).reshape(-1, 2)
 
     def slots(self) -> np.ndarray:
         """(8,) int32: for each field code, 2*plane + (0 real | 1 imag), or -1 when absent."""
         table = np.full(len(FIELDS), -1, np.int32)
         for plane, pair in enumerate(self.pairs):
             for half, name in enumerate(pair):
-                if name:
-                    table[FIELDS[name]] = 2 * plane + half
+                table[FIELDS[name]] = 2 * plane + half
         return table
 
 

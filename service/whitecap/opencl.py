@@ -41,9 +41,9 @@ class OpenCLBackend:
     name = "opencl"
     dtype = np.float32
 
-    def __init__(self, plan: OceanPlan, device: str | None = None) -> None:
+    def __init__(self, plan: OceanPlan, device: str | None = None, profiling: bool = False) -> None:
         info, self.device_reason = choose_device(device)
-        self.runtime = rt = Runtime(info)
+        self.runtime = rt = Runtime(info, profiling)
         self.plan, self.settings = plan, plan.settings
         n = self.size = self.settings.size
         wg = min(n // 4, WORK_GROUP)
@@ -76,9 +76,11 @@ class OpenCLBackend:
         if packing.planes:
             c, q, n = self.cascades[cascade], self.runtime.queue, self.size
             local = (self.work_group, 1, 1)
-            self.rows(q, (self.work_group, n), local[:2], c.h0_g, c.omega_g, np.float64(t), c.dk,
-                      np.int32(packing.planes), codes_g, self.twiddle_g, self.planes_g)
-            self.columns(q, (self.work_group, n, packing.planes), local, self.planes_g, self.twiddle_g)
+            record = self.runtime.record
+            record("fft rows + evolve", self.rows(q, (self.work_group, n), local[:2], c.h0_g, c.omega_g,
+                   np.float64(t), c.dk, np.int32(packing.planes), codes_g, self.twiddle_g, self.planes_g))
+            record("fft columns", self.columns(q, (self.work_group, n, packing.planes), local, self.planes_g,
+                   self.twiddle_g))
             self.launches += 2
         return slots_g
 
@@ -93,26 +95,26 @@ class OpenCLBackend:
         mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
         history = self.cascades[cascade].history_g
         out = self.outputs_g
-        self.assemble(
+        self.runtime.record("surface", self.assemble(
             q, (n, n), None, self.planes_g, slots_g, *self._surface_args(cascade), np.int32(bits), self.foam_range,
             mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"], out["foam"],
-        )
+        ))
         self.launches += 1
         result = {}
         for name in outputs:
             shape = (n, n) if CHANNELS[name] == 1 else (n, n, CHANNELS[name])
             result[name] = np.empty(shape, np.float32)
-            cl.enqueue_copy(q, result[name], out[name], is_blocking=False)
+            self.runtime.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
         q.finish()
         return result
 
     def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
         n = self.size
         slots_g = self._transform(cascade, t, frozenset({"jacobian"}))
-        self.accumulate(
+        self.runtime.record("foam step", self.accumulate(
             self.runtime.queue, (n, n), None, self.planes_g, slots_g, *self._surface_args(cascade), self.foam_range,
             self.decay, cltypes.make_int2(*modes), *self.cascades[cascade].history_g,
-        )
+        ))
         self.launches += 1
 
     def close(self) -> None:

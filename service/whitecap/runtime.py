@@ -104,11 +104,20 @@ def _no_fp64(devices: list[DeviceInfo]) -> str:
 class Runtime:
     """One context and in-order queue on one device, with its built programs."""
 
-    def __init__(self, info: DeviceInfo) -> None:
+    def __init__(self, info: DeviceInfo, profiling: bool = False) -> None:
         self.info = info
         self.context = cl.Context([info.device])
-        self.queue = cl.CommandQueue(self.context)
+        properties = cl.command_queue_properties.PROFILING_ENABLE if profiling else 0
+        self.queue = cl.CommandQueue(self.context, properties=properties)
+        self.profiling = profiling
+        self.events: list[tuple[str, cl.Event]] = []  # (stage, event) of each command, when profiling
         self._programs: dict[tuple, cl.Program] = {}
+
+    def record(self, stage: str, event: cl.Event) -> cl.Event:
+        """Keeps a command's event for per-stage timing (whitecap bench --profile); a no-op unless profiling."""
+        if self.profiling:
+            self.events.append((stage, event))
+        return event
 
     def program(self, defines: dict[str, int]) -> cl.Program:
         key = tuple(sorted(defines.items()))

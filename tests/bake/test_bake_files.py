@@ -102,7 +102,7 @@ def test_blender_layout_names_channels_and_conventions(tmp_path, device):
                      "normal_0001.exr", "normal_0002.exr"]
     frame = expected_ocean(device).frame(1 / FPS, OUTPUTS, index=1)
     files = {kind: read(tmp_path / f"{kind}_0002.exr") for kind in ("disp", "normal", "foam")}
-    for kind, (part,) in files.items():
+    for (part,) in files.values():
         assert sorted(part.channels) == ["A", "B", "G", "R"]
         assert all(ch.dtype == np.float16 for ch in part.channels.values())
         assert part.header["compression"] == OpenEXR.ZIP_COMPRESSION
@@ -139,3 +139,16 @@ def test_progress_and_summary_unless_quiet(tmp_path):
     assert "baked 3 of 3 frames" in loud.stdout and "MB per frame" in loud.stdout and "s/frame" in loud.stdout
     quiet = run_bake(tmp_path / "quiet", *args, "--quiet")
     assert quiet.returncode == 0 and quiet.stdout == "" and quiet.stderr == ""
+
+
+def test_a_config_file_sets_sea_and_ocean_and_flags_override_it(tmp_path):
+    config = tmp_path / "sea.toml"
+    config.write_text('[sea]\nspectrum = "jonswap"\nhs = 2.5\ntp = 8.0\n\n'
+                      '[ocean]\nsize = 16\npatch = 300.0\nseed = 7\n\n[ocean.foam]\ndecay = 3.0\n')
+    out = run_bake(tmp_path / "bake", "--config", str(config), "--seed", "9", "--tp", "9.5", "--frames", "1",
+                   "--fps", "24", "--backend", "reference", "--quiet")
+    assert out.returncode == 0, out.stderr
+    parameters = json.loads((tmp_path / "bake" / "manifest.json").read_text())["parameters"]
+    assert parameters["sea"]["hs"] == 2.5 and parameters["sea"]["tp"] == 9.5
+    assert parameters["ocean"]["size"] == 16 and parameters["ocean"]["seed"] == 9
+    assert parameters["ocean"]["foam"]["decay"] == 3.0

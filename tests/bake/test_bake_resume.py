@@ -54,22 +54,21 @@ def test_a_killed_bake_resumes_to_the_same_bytes_and_never_shows_a_partial_file(
 
 
 def test_resume_bakes_only_missing_or_damaged_frames(tmp_path):
-    args = [*SEA_FLAGS, "--size", "16", "--fps", "24", "--backend", "reference"]
-    assert run_bake(tmp_path, *args, "--frames", "4", "--quiet").returncode == 0
-    before = tree(tmp_path)
-    (tmp_path / "frame_000002.exr").write_bytes(b"damaged")
-    (tmp_path / "frame_000003.exr").unlink()
-    again = run_bake(tmp_path, *args, "--frames", "6")
+    folder, args = tmp_path / "bake", [*SEA_FLAGS, "--size", "16", "--fps", "24", "--backend", "reference"]
+    assert run_bake(folder, *args, "--frames", "4", "--quiet").returncode == 0
+    before = tree(folder)
+    (folder / "frame_000002.exr").write_bytes(b"damaged")
+    (folder / "frame_000003.exr").unlink()
+    again = run_bake(folder, *args, "--frames", "6")
     assert again.returncode == 0, again.stderr
     assert "baked 4 of 6 frames (2 already complete)" in again.stdout
-    after = tree(tmp_path)
-    assert {k: after[k] for k in before if k != "manifest.json"} == {k: v for k, v in before.items()
-                                                                      if k != "manifest.json"}
+    after = tree(folder)
+    assert all(after[name] == data for name, data in before.items() if name != "manifest.json")
     assert json.loads(after["manifest.json"])["frames"] == 6
     fresh = run_bake(tmp_path / "fresh", *args, "--frames", "6", "--quiet")
     assert fresh.returncode == 0 and tree(tmp_path / "fresh") == after
-    redo = run_bake(tmp_path, *args, "--frames", "6", "--no-resume")
-    assert "baked 6 of 6" in redo.stdout and tree(tmp_path) == after
+    redo = run_bake(folder, *args, "--frames", "6", "--no-resume")
+    assert "baked 6 of 6" in redo.stdout and tree(folder) == after
 
 
 def test_a_changed_parameter_is_refused_unless_overwrite(tmp_path):

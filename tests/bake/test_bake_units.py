@@ -7,13 +7,16 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from bake_helpers import SEA_FLAGS, run_bake, tree
 from pydantic import ValidationError
 
-from whitecap.bake.files import BakeError, FolderLock, PARTIAL_DIR, write_atomic
+from whitecap.bake import bake
+from whitecap.bake.cluster import split, tasks
+from whitecap.bake.files import PARTIAL_DIR, BakeError, FileRecord, FolderLock, write_atomic
 from whitecap.bake.layout import blender_rgba, frame_paths
 from whitecap.bake.manifest import FrameRecord, Manifest
-from whitecap.bake.cluster import split, tasks
 from whitecap.bake.options import BakeOptions, differences, fingerprint
+from whitecap.config import load_config
 
 
 def test_options_order_outputs_and_time_frames_from_start():
@@ -58,7 +61,8 @@ def test_file_names_of_both_layouts():
     assert frame_paths(0, whitecap, 3) == ["frame_000001.exr"]
     assert frame_paths(41, blender, 1) == ["disp_0042.exr", "normal_0042.exr", "foam_0042.exr"]
     assert frame_paths(9999, blender, 1)[0] == "disp_10000.exr"
-    assert frame_paths(0, blender, 2) == [f"cascade_{c}/{k}_0001.exr" for c in (0, 1) for k in ("disp", "normal", "foam")]
+    kinds = ("disp", "normal", "foam")
+    assert frame_paths(0, blender, 2) == [f"cascade_{c}/{k}_0001.exr" for c in (0, 1) for k in kinds]
     height_only = BakeOptions(frames=1, fps=24.0, layout="blender", outputs=("height",))
     assert frame_paths(0, height_only, 1) == ["disp_0001.exr"]
 
@@ -116,8 +120,6 @@ def test_one_bake_per_folder(tmp_path):
 
 def test_manifest_round_trips_and_lists_frames_in_order(tmp_path):
     m = Manifest({"bake": {"fps": 24.0}}, 3, "0.1.0", ["dev"])
-    from whitecap.bake.files import FileRecord
-
     m.records[2] = FrameRecord(2, 3, 0.5, (FileRecord("frame_000003.exr", "ab" * 32, 10),))
     m.records[0] = FrameRecord(0, 1, 0.0, (FileRecord("frame_000001.exr", "cd" * 32, 12),))
     m.save(tmp_path)
@@ -139,3 +141,14 @@ def test_work_is_split_into_contiguous_ranges_and_ordered_tasks():
     assert [len(r) for r in runs] == [4, 4, 3] and sum(runs, []) == todo
     assert split([5], 4) == [[5]]
     assert sum(tasks(list(range(100))), []) == list(range(100)) and len(tasks(list(range(100)))) <= 8
+
+
+def test_the_python_api_bakes_what_the_command_bakes(tmp_path):
+    sea = {"spectrum": "jonswap", "wind_speed": 14.0, "fetch": 8e4}
+    config = load_config(None, {"sea": sea, "ocean": {"size": 16}})
+    summary = bake(config, BakeOptions(frames=3, fps=24.0, backend="reference"), tmp_path / "api", progress=False)
+    assert (summary.frames, summary.baked, summary.kept, summary.workers) == (3, 3, 0, 0)
+    assert summary.bytes_per_frame > 0 and "reference" in summary.devices[0]
+    out = run_bake(tmp_path / "cli", *SEA_FLAGS, "--size", "16", "--frames", "3", "--fps", "24", "--backend",
+                   "reference", "--quiet")
+    assert out.returncode == 0 and tree(tmp_path / "cli") == tree(tmp_path / "api")

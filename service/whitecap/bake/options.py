@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationInfo, field_validator
 
 from whitecap.config import OceanConfig
 from whitecap.settings import OUTPUTS
@@ -21,7 +21,7 @@ Precision = Literal["half", "float"]
 Compression = Literal["none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"]
 Backend = Literal["opencl", "reference"]
 BLENDER_OUTPUTS = ("displacement", "normal", "foam")
-MAX_FRAMES = 10**7  # file names have room for 7 digits
+MAX_FRAMES = 999_999  # frame_NNNNNN.exr names then sort in frame order
 
 
 class BakeOptions(BaseModel):
@@ -30,28 +30,23 @@ class BakeOptions(BaseModel):
     frames: int = Field(ge=1, le=MAX_FRAMES, description="frames to bake")
     fps: float = Field(gt=0.0, le=1000.0, description="frames per second")
     start: float = Field(0.0, ge=-1e9, le=1e9, description="time of the first frame, s")
+    layout: Layout = "whitecap"
     outputs: tuple[str, ...] = OUTPUTS
     precision: Precision = "float"
     compression: Compression = "zip"
-    layout: Layout = "whitecap"
     backend: Backend = "opencl"
 
     @field_validator("outputs")
     @classmethod
-    def _known_outputs(cls, outputs: tuple[str, ...]) -> tuple[str, ...]:
+    def _known_outputs(cls, outputs: tuple[str, ...], info: ValidationInfo) -> tuple[str, ...]:
         unknown = [name for name in outputs if name not in OUTPUTS]
         if unknown or not outputs:
-            raise ValueError(f"outputs must be a non-empty subset of {', '.join(OUTPUTS)}; got {', '.join(outputs)}")
+            raise ValueError(f"must be a non-empty subset of {', '.join(OUTPUTS)}")
+        extra = [name for name in outputs if name not in ("height", *BLENDER_OUTPUTS)]
+        if info.data.get("layout") == "blender" and extra:
+            raise ValueError(f"the blender layout has no file for {', '.join(extra)}; "
+                             f"choose among height, {', '.join(BLENDER_OUTPUTS)}")
         return tuple(name for name in OUTPUTS if name in outputs)  # canonical order, no repeats
-
-    @model_validator(mode="after")
-    def _layout_outputs(self) -> "BakeOptions":
-        if self.layout == "blender":
-            extra = [name for name in self.outputs if name not in ("height", *BLENDER_OUTPUTS)]
-            if extra:
-                raise ValueError(f"the blender layout has no file for {', '.join(extra)}; "
-                                 f"choose outputs among height, {', '.join(BLENDER_OUTPUTS)}")
-        return self
 
     def time(self, index: int) -> float:
         """t of frame `index` (0-based): start + index / fps, in float64."""

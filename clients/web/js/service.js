@@ -1,0 +1,95 @@
+// The service's HTTP and WebSocket contract (clients/PROTOCOL.md), as the viewer uses it.
+import { CHANNELS, makeTile } from './tiles.js';
+
+export const FRAME_MAGIC = 'WCF1';
+const FRAME_HEADER_BYTES = 32;  // magic, header bytes, entries, frame, t, sea version, lod
+const ENTRY_BYTES = 16;         // channel, cascade, components, dtype, width, height, offset, bytes
+
+export class ServiceError extends Error {}
+
+export class Service {
+  constructor(base) {
+    this.base = base.replace(/\/$/, '');
+  }
+
+  async json(path, options = {}) {
+    const response = await fetch(this.base + path, options);
+    const body = await response.json().catch(() => ({}));
+    if (!response.ok) throw new ServiceError(body.error || `${path}: HTTP ${response.status}`);
+    return body;
+  }
+
+  info() { return this.json('/v1/info'); }
+
+  sea() { return this.json('/v1/sea'); }
+
+  putSea(fields, token) {
+    const headers = { 'Content-Type': 'application/json' };
+    if (token) headers.Authorization = `Bearer ${token}`;
+    return this.json('/v1/sea', { method: 'PUT', headers, body: JSON.stringify(fields) });
+  }
+
+  // One channel of one cascade at sim time t (null: now), as a tile.
+  async tile(channel, cascade, t, lod = 0, dtype = 'f16') {
+    const query = new URLSearchParams({ format: 'raw', dtype, cascade: String(cascade), lod: String(lod) });
+    if (t !== null) query.set('t', String(t));
+    const response = await fetch(`${this.base}/v1/tiles/${channel}?${query}`);
+    if (!response.ok) {
+      const body = await response.json().catch(() => ({}));
+      throw new ServiceError(body.error || `tile ${channel}: HTTP ${response.status}`);
+    }
+    const [rows, cols] = response.headers.get('X-Whitecap-Shape').split(',').map(Number);
+    const buffer = await response.arrayBuffer();
+    const tile = makeTile(channel, cascade, cols, rows, dtype, buffer, 0, buffer.byteLength);
+    return { tile, t: Number(response.headers.get('X-Whitecap-T')), frame: Number(response.headers.get('X-Whitecap-Frame')) };
+  }
+
+  streamUrl() {
+    const url = new URL(this.base + '/v1/stream', window.location.href);
+    url.protocol = url.protocol === 'https:' ? 'wss:' : 'ws:';
+    return url.href;
+  }
+}
+
+// A binary frame message: {frame, t, seaVersion, lod, tiles: [tile]}.
+export function parseFrame(buffer) {
+  const view = new DataView(buffer);
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 4));
+  if (magic !== FRAME_MAGIC) throw new ServiceError(`not a whitecap frame: magic ${magic}`);
+  const entries = view.getUint16(6, true);
+  const message = {
+    frame: Number(view.getBigUint64(8, true)), t: view.getFloat64(16, true),
+    seaVersion: view.getUint32(24, true), lod: view.getUint8(28), tiles: [],
+  };
+  for (let i = 0; i < entries; i++) {
+    const at = FRAME_HEADER_BYTES + i * ENTRY_BYTES;
+    const dtype = view.getUint8(at + 3) === 1 ? 'f16' : 'f32';
+    message.tiles.push(makeTile(CHANNELS[view.getUint8(at)], view.getUint8(at + 1), view.getUint16(at + 4, true),
+      view.getUint16(at + 6, true), dtype, buffer, view.getUint32(at + 8, true), view.getUint32(at + 12, true)));
+  }
+  return message;
+}
+
+// The live stream: calls onFrame(message) per binary message, onText(json) per control message.
+export class Stream {
+  constructor(service, { onFrame, onText, onClose }) {
+    this.socket = new WebSocket(service.streamUrl());
+    this.socket.binaryType = 'arraybuffer';
+    this.subscription = null;
+    this.socket.addEventListener('open', () => this.subscription && this.send(this.subscription));
+    this.socket.addEventListener('message', (event) => {
+      if (typeof event.data === 'string') onText(JSON.parse(event.data));
+      else onFrame(parseFrame(event.data));
+    });
+    this.socket.addEventListener('close', (event) => onClose(event));
+  }
+
+  subscribe(subscription) {
+    this.subscription = { type: 'subscribe', ...subscription };
+    if (this.socket.readyState === WebSocket.OPEN) this.send(this.subscription);
+  }
+
+  send(message) { this.socket.send(JSON.stringify(message)); }
+
+  close() { this.socket.close(); }
+}

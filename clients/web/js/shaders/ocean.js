@@ -1,0 +1,119 @@
+// The projected grid's vertex stage (paper steps 4-6 and the waterline clamp) and the water's fragment
+// stage (steps 8-10). MAX_CASCADES matches whitecap's OceanSettings.cascades limit.
+import { LIGHTING } from './lighting.js';
+
+export const MAX_CASCADES = 4;
+
+const CASCADES = `
+const int MAX_CASCADES = ${MAX_CASCADES};
+uniform int uCascadeCount;           // cascades drawn
+uniform float uLayer[MAX_CASCADES];  // texture layer of each drawn cascade
+uniform float uPatch[MAX_CASCADES];  // m
+uniform vec2 uOffset[MAX_CASCADES];  // world position of the render-space origin, modulo the patch
+uniform float uTexels;               // samples per side N
+vec3 tileCoordinate(vec2 base, int c) {
+  return vec3((base + uOffset[c]) / uPatch[c] + 0.5 / uTexels, uLayer[c]);
+}
+`;
+
+export const OCEAN_VERTEX = `#version 300 es
+precision highp float;
+precision highp sampler2DArray;
+${CASCADES}
+in vec2 aGrid;
+uniform vec4 uCorners[4];            // homogeneous base-plane corners of the unit square
+uniform mat4 uViewProjection;
+uniform sampler2DArray uDisplacement;
+uniform float uEyeZ;
+uniform float uUnderEye;             // water height under the eye
+uniform float uRSafe;
+out vec2 vBase;
+out vec3 vPosition;
+
+void main() {
+  vec4 h = mix(mix(uCorners[0], uCorners[1], aGrid.x), mix(uCorners[2], uCorners[3], aGrid.x), aGrid.y);
+  vec3 base = h.xyz / h.w;
+  vec3 p = base;
+  for (int c = 0; c < MAX_CASCADES; c++) {
+    if (c >= uCascadeCount) break;
+    p += texture(uDisplacement, tileCoordinate(base.xy, c)).xyz;
+  }
+  float clamped = uEyeZ >= uUnderEye ? min(p.z, uEyeZ - uRSafe) : max(p.z, uEyeZ + uRSafe);
+  float near = clamp(1.0 - (length(base.xy) - 2.0 * uRSafe) / (6.0 * uRSafe), 0.0, 1.0);
+  p.z += near * (clamped - p.z);
+  vBase = base.xy;
+  vPosition = p;
+  gl_Position = uViewProjection * vec4(p, 1.0);
+}
+`;
+
+export const OCEAN_FRAGMENT = `#version 300 es
+precision highp float;
+precision highp int;
+precision highp sampler2DArray;
+${CASCADES}
+${LIGHTING}
+in vec2 vBase;
+in vec3 vPosition;
+uniform sampler2DArray uNormal;
+uniform sampler2DArray uFoam;
+uniform vec3 uEye;
+uniform float uPixelAngle;
+uniform vec2 uRoughFloor;
+uniform vec2 uCascadeVariance[MAX_CASCADES];
+uniform vec2 uPatternOffset;         // world offset modulo the foam pattern's period
+out vec4 outColour;
+
+void main() {
+  vec3 toEye = uEye - vPosition;
+  float distance = length(toEye);
+  vec3 v = toEye / distance;
+  vec2 slope = vec2(0.0);
+  vec2 sigma2 = uRoughFloor;
+  float foam = 0.0;
+  for (int c = 0; c < MAX_CASCADES; c++) {
+    if (c >= uCascadeCount) break;
+    vec3 at = tileCoordinate(vBase, c);
+    vec3 n = texture(uNormal, at).xyz;
+    float texel = uPatch[c] / uTexels;
+    float fade = clamp(log2(distance * uPixelAngle / (2.0 * texel * max(v.z, 1e-3))), 0.0, 1.0);
+    slope += (1.0 - fade) * (-n.xy / max(n.z, 1e-3));
+    sigma2 += fade * uCascadeVariance[c];
+    foam += texture(uFoam, at).r;
+  }
+  vec3 n = normalize(vec3(-slope, 1.0));
+  float pattern = foamPattern(mod(vBase + uPatternOffset, PATTERN_PERIOD));
+  vec3 radiance = shadeWater(n, sigma2, v, vPosition.z, clamp(foam, 0.0, 1.0), pattern);
+  outColour = vec4(tonemap(radiance), 1.0);
+}
+`;
+
+// Sky above the horizon; below it, the sea past the grid, lit by the BRDF alone.
+export const BACKGROUND_VERTEX = `#version 300 es
+precision highp float;
+out vec2 vNdc;
+void main() {
+  vec2 corner = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
+  vNdc = corner * 2.0 - 1.0;
+  gl_Position = vec4(vNdc, 1.0, 1.0);  // at the far depth
+}
+`;
+
+export const BACKGROUND_FRAGMENT = `#version 300 es
+precision highp float;
+precision highp int;
+${LIGHTING}
+in vec2 vNdc;
+uniform vec3 uForward;
+uniform vec3 uRight;                 // scaled by tan(fov / 2) * aspect
+uniform vec3 uUp;                    // scaled by tan(fov / 2)
+uniform vec2 uFlatVariance;          // every cascade in the BRDF
+out vec4 outColour;
+
+void main() {
+  vec3 d = normalize(uForward + vNdc.x * uRight + vNdc.y * uUp);
+  vec3 radiance = d.z >= 0.0 ? skyRadiance(d) + sunDisc(d)
+                             : shadeWater(vec3(0.0, 0.0, 1.0), uFlatVariance, -d, 0.0, 0.0, 0.0);
+  outColour = vec4(tonemap(radiance), 1.0);
+}
+`;

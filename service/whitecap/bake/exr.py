@@ -1,0 +1,58 @@
+"""EXR bytes of an Image through the official OpenEXR bindings, and the way back."""
+
+import io
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import OpenEXR
+
+from whitecap.bake.layout import Image
+
+COMPRESSION = {
+    "none": OpenEXR.NO_COMPRESSION,
+    "rle": OpenEXR.RLE_COMPRESSION,
+    "zips": OpenEXR.ZIPS_COMPRESSION,
+    "zip": OpenEXR.ZIP_COMPRESSION,
+    "piz": OpenEXR.PIZ_COMPRESSION,
+    "pxr24": OpenEXR.PXR24_COMPRESSION,
+    "b44": OpenEXR.B44_COMPRESSION,
+    "b44a": OpenEXR.B44A_COMPRESSION,
+    "dwaa": OpenEXR.DWAA_COMPRESSION,
+    "dwab": OpenEXR.DWAB_COMPRESSION,
+}
+DTYPES = {"half": np.float16, "float": np.float32}
+
+
+def encode(image: Image, precision: str, compression: str) -> bytes:
+    """The file's bytes: the same image, precision and compression always give the same bytes."""
+    dtype = DTYPES[precision]
+    parts = []
+    for part in image.parts:
+        header = {"compression": COMPRESSION[compression], "type": OpenEXR.scanlineimage, **part.attributes}
+        channels = {name: np.ascontiguousarray(value, dtype=dtype) for name, value in part.channels.items()}
+        parts.append((part.name, header, channels))
+    if len(parts) == 1 and not parts[0][0]:
+        exr = OpenEXR.File(parts[0][1], parts[0][2])
+    else:
+        exr = OpenEXR.File([OpenEXR.Part(header, channels, name) for name, header, channels in parts])
+    stream = io.BytesIO()
+    exr.write(stream)
+    return stream.getvalue()
+
+
+@dataclass(frozen=True)
+class ReadPart:
+    name: str
+    header: dict[str, Any]
+    channels: dict[str, np.ndarray]
+
+
+def read(path: str) -> list[ReadPart]:
+    """Every part of an EXR file with its header and one 2-D array per channel."""
+    with OpenEXR.File(str(path), separate_channels=True) as exr:
+        return [
+            ReadPart(str(part.header.get("name", "")), dict(part.header),
+                     {name: channel.pixels for name, channel in part.channels.items()})
+            for part in exr.parts
+        ]

@@ -1,0 +1,116 @@
+"""Atomic files in a bake folder: written whole under .whitecap-partial/, fsynced, then renamed."""
+
+import errno
+import fcntl
+import hashlib
+import os
+import shutil
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+
+PARTIAL_DIR = ".whitecap-partial"
+LOCK_FILE = ".whitecap.lock"
+
+
+class BakeError(RuntimeError):
+    """A bake that cannot go on, said in one line that names the file or setting."""
+
+
+@dataclass(frozen=True)
+class FileRecord:
+    name: str  # relative to the bake folder, '/'-separated
+    sha256: str
+    bytes: int
+
+    def as_dict(self) -> dict:
+        return {"name": self.name, "sha256": self.sha256, "bytes": self.bytes}
+
+
+def sha256_file(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def describe_os_error(error: OSError, path: Path | str) -> str:
+    reason = "disk full" if error.errno in (errno.ENOSPC, errno.EDQUOT) else (error.strerror or str(error))
+    return f"cannot write {path}: {reason}"
+
+
+def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
+    """Write folder/name so that it either does not exist or holds all of data, never a part."""
+    target = folder / name
+    partial = folder / PARTIAL_DIR / f"{name.replace('/', '__')}.{uuid.uuid4().hex}"
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        partial.parent.mkdir(exist_ok=True)
+        with open(partial, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(partial, target)
+        fsync_dir(target.parent)
+    except OSError as error:
+        partial.unlink(missing_ok=True)
+        raise BakeError(describe_os_error(error, target)) from None
+    return FileRecord(name, hashlib.sha256(data).hexdigest(), len(data))
+
+
+def fsync_dir(folder: Path) -> None:
+    fd = os.open(folder, os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def prepare_folder(folder: Path) -> None:
+    """Create the bake folder or say in one line why it cannot hold a bake."""
+    if folder.exists() and not folder.is_dir():
+        raise BakeError(f"OUT_DIR {folder} exists and is not a directory")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = folder / f"{PARTIAL_DIR}.probe.{uuid.uuid4().hex}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OSError as error:
+        raise BakeError(f"OUT_DIR {folder} is not writable: {error.strerror or error}") from None
+
+
+class FolderLock:
+    """One bake at a time per folder (an advisory lock; the kernel drops it when a bake dies)."""
+
+    def __init__(self, folder: Path) -> None:
+        self.path = folder / LOCK_FILE
+        self._fd: int | None = None
+
+    def __enter__(self) -> "FolderLock":
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise BakeError(f"another bake is running in {self.path.parent}; wait for it or stop it") from None
+        self._fd = fd
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self._fd is not None:
+            fcntl.flock(self._fd, fcntl.LOCK_UN)
+            os.close(self._fd)
+            self._fd = None
+
+
+def clear_partials(folder: Path) -> None:
+    """Remove what killed bakes left half-written (never a finished file: those were renamed)."""
+    shutil.rmtree(folder / PARTIAL_DIR, ignore_errors=True)
+
+
+def remove_empty_partials(folder: Path) -> None:
+    try:
+        (folder / PARTIAL_DIR).rmdir()
+    except OSError:
+        pass

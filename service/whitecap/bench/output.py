@@ -1,0 +1,88 @@
+"""The files of a bench run: bench.md (Markdown tables), bench.json (every number), bench.png (the plot),
+and the same tables for the terminal."""
+
+import dataclasses
+import json
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from whitecap.bench.machine import Machine, describe
+from whitecap.bench.plot import plot
+from whitecap.bench.profile import Profile, profile_case, profile_cases, profile_table
+from whitecap.bench.report import results_table
+from whitecap.bench.run import Plan, Result
+from whitecap.bench.table import Table
+from whitecap.bench.targets import targets_table
+from whitecap.bench.throughput import Throughput, bake_fps_at_target, measure_throughput, throughput_table
+from whitecap.runtime import DeviceInfo
+
+PROFILE_FRAMES = {True: 5, False: 20}  # by quick
+
+
+@dataclass(frozen=True)
+class Extras:
+    """What a run adds beside the grid: skipped peers, the profile and the throughput rows."""
+
+    missing: tuple[str, ...]
+    profiles: tuple[Profile, ...]
+    throughput: tuple[Throughput, ...]
+
+    @classmethod
+    def collect(cls, plan: Plan, results: list[Result], missing: list[str], profile: bool, throughput: bool,
+                progress: Callable[[str], None]) -> "Extras":
+        profiles = []
+        if profile:
+            for case in profile_cases([r.case for r in results]):
+                progress(f"profile {case.label}")
+                profiles.append(profile_case(plan.config, case, plan.t, PROFILE_FRAMES[plan.quick]))
+        rows = measure_throughput(plan, progress) if throughput else ()
+        return cls(tuple(missing), tuple(profiles), tuple(rows))
+
+
+def tables(plan: Plan, results: list[Result], extras: Extras) -> list[Table]:
+    grid_table = results_table(results)
+    grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + tuple(f"not run: {m}" for m in extras.missing))
+    found = [grid_table, targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput))]
+    if extras.profiles:
+        found.append(profile_table(list(extras.profiles)))
+    if extras.throughput:
+        found.append(throughput_table(list(extras.throughput)))
+    return found
+
+
+def write_outputs(folder: Path, plan: Plan, results: list[Result], extras: Extras, devices: list[DeviceInfo]) -> str:
+    """Writes the three files; returns the terminal text."""
+    machine = describe(devices)
+    folder.mkdir(parents=True, exist_ok=True)
+    found = tables(plan, results, extras)
+    header = ["# whitecap bench", "", *(f"- {line}" for line in machine.lines()), f"- sea: {_sea(plan)}", ""]
+    (folder / "bench.md").write_text("\n".join(header) + "\n".join(t.markdown() + "\n" for t in found))
+    (folder / "bench.json").write_text(json.dumps(_json(plan, results, extras, machine), indent=1))
+    try:
+        plot(results, machine, folder / "bench.png")
+        written = "bench.md, bench.json and bench.png"
+    except ImportError:
+        written = "bench.md and bench.json (no bench.png: matplotlib is not installed; pip install 'whitecap[bench]')"
+    return "\n".join([*machine.lines(), f"sea: {_sea(plan)}", "", *(t.terminal() for t in found),
+                      f"wrote {written} in {folder}"])
+
+
+def _sea(plan: Plan) -> str:
+    ocean = plan.config.ocean
+    sea = plan.config.sea.model_dump(exclude_defaults=True, mode="json")
+    return f"{sea}, patch {ocean.patch} m, chop {ocean.chop}, seed {ocean.seed}, t = {plan.t} s"
+
+
+def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -> dict:
+    def result(r: Result) -> dict:
+        timing = r.timing and {"median_ms": r.timing.median_ms, "min_ms": r.timing.min_ms,
+                               "max_ms": r.timing.max_ms, "repeats": r.timing.repeats, "stable": r.timing.stable}
+        return {"case": dataclasses.asdict(r.case), "timing": timing, "launches": r.launches,
+                "errors": dataclasses.asdict(r.errors), "resolution": dataclasses.asdict(r.resolution),
+                "note": r.note}
+
+    return {"machine": dataclasses.asdict(machine), "config": plan.config.as_dict(), "t": plan.t,
+            "results": [result(r) for r in results], "not_run": list(extras.missing),
+            "profiles": [dataclasses.asdict(p) for p in extras.profiles],
+            "throughput": [dataclasses.asdict(t) for t in extras.throughput]}

@@ -1,0 +1,36 @@
+"""The bench's results as tables: every case, then issue 7's targets as ratios of the same run."""
+
+from whitecap.bench.grid import normals_label
+from whitecap.bench.run import Result
+from whitecap.bench.table import Table, error_cell, ms
+
+RESULT_HEADERS = (
+    "implementation", "device", "N", "casc", "outputs", "normals", "ms/frame", "min–max", "n", "launches",
+    "dh/σ @N", "normal° @N", "max|dJ| @N", "dh/σ @2N", "normal° @2N", "max|dJ| @2N",
+)
+
+
+def result_row(r: Result) -> tuple[str, ...]:
+    c, t = r.case, r.timing
+    timing = (ms(t.median_ms), f"{ms(t.min_ms)}–{ms(t.max_ms)}", str(t.repeats)) if t else (r.note, "", "")
+    launches = "-" if r.launches is None else f"{r.launches:.1f}"
+    return (
+        c.implementation, c.device, str(c.size), str(c.cascades), c.outputs,
+        normals_label(c.normals),
+        *timing, launches, *(error_cell(v) for v in r.errors.values()), *(error_cell(v) for v in r.resolution.values()),
+    )
+
+
+RESULT_NOTES = (
+    "ms/frame: median wall time of Ocean.frame (arrays on the host), warm-up excluded; n timed frames,"
+    " t stepping by 1/60 s.",
+    "@N: against the float64 reference at the same N and normals method (worst cascade).",
+    "@2N: resolution error, against the float64 spectral reference at 2N at the N grid's points;"
+    " several cascades: summed height only.",
+    "frame = height, displacement, normal, jacobian; all = frame + foam; peers compute the frame the"
+    " plain way with finite-difference normals.",
+)
+
+
+def results_table(results: list[Result]) -> Table:
+    return Table("Run time against error", RESULT_HEADERS, tuple(result_row(r) for r in results), RESULT_NOTES)

@@ -1,0 +1,117 @@
+"""Frames per second end to end: `whitecap bake` to half-float EXR, and `whitecap serve` to 1 and 8
+WebSocket subscribers, each measured through its public entry point when that part is installed."""
+
+import importlib.util
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+from whitecap.bench.references import settings_at
+from whitecap.bench.run import Plan, one_line
+from whitecap.bench.table import Table, ms
+from whitecap.config import OceanConfig
+from whitecap.settings import OUTPUTS
+
+BAKE_SIZE = 512  # issue 7's bake target
+SERVICE_SIZE = 512
+SUBSCRIBERS = (1, 8)
+STREAM_CHANNELS = ("height", "displacement", "normal", "foam")
+FAST = 240.0  # Hz: subscribers ask for this, so the tick rate is bound by the compute, not by a rate
+
+
+@dataclass(frozen=True)
+class Throughput:
+    what: str
+    device: str
+    fps: float | None  # None: not measured
+    detail: str
+
+
+def bake_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
+    for row in rows:
+        if row.what.startswith(f"bake {BAKE_SIZE}²") and row.fps is not None:
+            return row.fps
+    return None
+
+
+def _missing(module: str) -> str | None:
+    try:
+        found = importlib.util.find_spec(module)
+    except ModuleNotFoundError:
+        found = None
+    return None if found else f"not available: {module} is not installed here"
+
+
+def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Throughput]:
+    rows = []
+    for device in plan.grid.devices:
+        progress(f"bake throughput on {device}")
+        rows.append(bake_throughput(plan.config, device, frames=6 if plan.quick else 20))
+        for count in SUBSCRIBERS:
+            progress(f"service throughput on {device}, {count} subscribers")
+            rows.append(service_throughput(plan.config, device, count, seconds=2.0 if plan.quick else 8.0))
+    return rows
+
+
+def bake_config(config: OceanConfig, size: int) -> OceanConfig:
+    return OceanConfig(config.sea, settings_at(config, size, 1, config.ocean.normals))
+
+
+def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = BAKE_SIZE) -> Throughput:
+    """Marginal frames/s of a serial bake (all outputs, half EXR, zip): two bakes of F and 3F frames,
+    2F / (t(3F) - t(F)), so start-up (context, programs, foam history) cancels."""
+    what = f"bake {size}², all outputs, half EXR (zip)"
+    if reason := _missing("whitecap.bake"):
+        return Throughput(what, device, None, reason)
+    from whitecap.bake import BakeOptions, bake
+
+    job = bake_config(config, size)
+    try:
+        with tempfile.TemporaryDirectory(prefix="whitecap-bench-bake-") as folder:
+            def seconds(count: int) -> float:
+                options = BakeOptions(frames=count, fps=60.0, outputs=OUTPUTS, precision="half")
+                start = time.perf_counter()
+                bake(job, options, Path(folder) / str(count), device=device, progress=False)
+                return time.perf_counter() - start
+
+            seconds(2)  # warm the kernel cache and the EXR writer
+            short, long = seconds(frames), seconds(3 * frames)
+    except Exception as error:
+        return Throughput(what, device, None, f"failed: {one_line(error)}")
+    if long <= short:
+        return Throughput(what, device, None, f"too noisy: {3 * frames} frames took {long:.2f} s, {frames} {short:.2f} s")
+    fps = 2 * frames / (long - short)
+    return Throughput(what, device, fps, f"{1e3 / fps:.1f} ms/frame marginal; {3 * frames} frames in {long:.2f} s "
+                                         f"end to end ({3 * frames / long:.1f} fps)")
+
+
+def service_throughput(config: OceanConfig, device: str, subscribers: int, seconds: float,
+                       size: int = SERVICE_SIZE) -> Throughput:
+    """Frames/s each of `subscribers` WebSocket clients receives from `whitecap serve` asking for
+    height, displacement, normal and foam (f32, lod 0) as fast as the service can compute them."""
+    what = f"service {size}², {subscribers} WS subscriber{'s' if subscribers > 1 else ''}"
+    if reason := _missing("whitecap.server"):
+        return Throughput(what, device, None, reason)
+    from whitecap.bench.load import LoadSettings, run_load
+
+    settings = LoadSettings(subscribers=subscribers, seconds=seconds, warmup=1.0, tile_clients=0, size=size,
+                            rate=FAST, channels=STREAM_CHANNELS, lod=0, dtype="f32")
+    try:
+        report = run_load(config, device, settings)
+    except Exception as error:
+        return Throughput(what, device, None, f"failed: {one_line(error)}")
+    if report.problems:
+        return Throughput(what, device, None, f"failed: {report.problems[0]}")
+    slowest, mean = report.fps
+    return Throughput(what, device, slowest, f"slowest subscriber; mean {mean:.1f} fps over {seconds:g} s, "
+                                             f"frame latency p50 {ms(report.frame_latency_ms[0])} ms, "
+                                             f"{report.dropped} dropped")
+
+
+def throughput_table(rows: list[Throughput]) -> Table:
+    body = tuple((r.what, r.device, "-" if r.fps is None else f"{r.fps:.1f}", r.detail) for r in rows)
+    notes = ("bake: marginal rate of a serial bake, start-up excluded; service: frames each subscriber received "
+             "(the slowest one), asking for 240 Hz, after 1 s of warm-up.",)
+    return Table("Throughput (frames/s)", ("what", "device", "frames/s", "detail"), body, notes)

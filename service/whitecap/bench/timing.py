@@ -1,0 +1,96 @@
+"""Wall-clock timing that survives a noisy, shared machine: warm-up excluded, median with its
+distribution-free confidence interval, repeats until the median is stable or the budget is spent."""
+
+import math
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Budget:
+    warmup: int = 2  # calls before timing (builds, uploads, foam history); fewer if they outlast max_seconds
+    min_repeats: int = 5
+    floor_repeats: int = 3  # a frame so slow that max_seconds passes first still gets this many
+    max_repeats: int = 500
+    seconds: float = 1.0  # time at least this long ...
+    max_seconds: float = 4.0  # ... and keep going up to this while the median is unstable
+    tolerance: float = 0.05  # stable: the 95 % interval of the median within ±5 % of it
+
+
+QUICK = Budget(warmup=1, min_repeats=5, seconds=0.25, max_seconds=0.8)
+FULL = Budget()
+
+
+@dataclass(frozen=True)
+class Timing:
+    samples: tuple[float, ...]  # seconds per call, in order
+
+    @property
+    def repeats(self) -> int:
+        return len(self.samples)
+
+    @property
+    def median_ms(self) -> float:
+        return statistics.median(self.samples) * 1e3
+
+    @property
+    def min_ms(self) -> float:
+        return min(self.samples) * 1e3
+
+    @property
+    def max_ms(self) -> float:
+        return max(self.samples) * 1e3
+
+    @property
+    def interval_ms(self) -> tuple[float, float]:
+        return tuple(s * 1e3 for s in median_interval(self.samples))  # type: ignore[return-value]
+
+    @property
+    def stable(self) -> bool:
+        return is_stable(self.samples, FULL.tolerance)
+
+
+def median_interval(samples: tuple[float, ...] | list[float]) -> tuple[float, float]:
+    """~95 % confidence interval of the median from order statistics (ranks n/2 ± 0.98 √n)."""
+    ordered = sorted(samples)
+    n = len(ordered)
+    half = 0.98 * math.sqrt(n)
+    lo = max(0, math.floor(n / 2 - half))
+    hi = min(n - 1, math.ceil(n / 2 + half) - 1)
+    return ordered[lo], ordered[hi]
+
+
+def is_stable(samples: tuple[float, ...] | list[float], tolerance: float) -> bool:
+    lo, hi = median_interval(samples)
+    median = statistics.median(samples)
+    return median > 0.0 and (hi - lo) / 2.0 <= tolerance * median
+
+
+def measure(call: Callable[[int], object], budget: Budget, started: Callable[[], object] | None = None) -> Timing:
+    """Times call(i) for i = 0, 1, ... (each call a fresh frame index) within the budget;
+    started() runs once between the warm-up and the timed calls."""
+    start = time.perf_counter()
+    i = 0
+    while i < budget.warmup and (i == 0 or time.perf_counter() - start < budget.max_seconds):
+        call(i)
+        i += 1
+    if started is not None:
+        started()
+    samples: list[float] = []
+    start = time.perf_counter()
+    while len(samples) < budget.max_repeats:
+        t0 = time.perf_counter()
+        call(i)
+        samples.append(time.perf_counter() - t0)
+        i += 1
+        if _done(samples, time.perf_counter() - start, budget):
+            break
+    return Timing(tuple(samples))
+
+
+def _done(samples: list[float], spent: float, budget: Budget) -> bool:
+    if len(samples) >= budget.floor_repeats and spent >= budget.max_seconds:
+        return True
+    return len(samples) >= budget.min_repeats and spent >= budget.seconds and is_stable(samples, budget.tolerance)

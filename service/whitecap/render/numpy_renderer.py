@@ -1,0 +1,140 @@
+"""The offscreen renderer in NumPy: the viewer's pipeline on the CPU. Vertex stage: projected grid,
+displacement from the tiles, waterline clamp; raster; fragment stage: normals and foam from the tiles
+at each pixel's undisplaced position, then the paper's lighting. What no triangle covers is sky above
+the horizon and, below it, the sea beyond the far plane lit by the BRDF alone."""
+
+from dataclasses import dataclass, replace
+from typing import ClassVar
+
+import numpy as np
+
+from whitecap.render.base import View
+from whitecap.render.lighting import Roughness, Surface, flat_surface, normalise, roughness, shade_water, tonemap, unresolved
+from whitecap.render.pattern import PATTERN_PERIOD, foam_pattern
+from whitecap.render.projgrid import Grid, grid_points, projected_grid, unproject
+from whitecap.render.raster import rasterize
+from whitecap.render.scene import Scene
+from whitecap.render.sky import sky_map, sky_radiance, sun_disc
+
+GRID_STEP = 2  # pixels per grid cell, along each axis
+
+
+@dataclass(frozen=True)
+class Layers:
+    """A picture and what the fragment stage knew at each pixel (tests and tools look at these)."""
+
+    image: np.ndarray  # (H, W, 3) uint8
+    radiance: np.ndarray  # (H, W, 3) linear
+    water: np.ndarray  # (H, W) bool: covered by the grid
+    world: np.ndarray  # (H, W, 2) undisplaced world x, y of water pixels (nan elsewhere)
+    directions: np.ndarray  # (H, W, 3) unit view ray of each pixel
+
+
+class NumpyRenderer:
+    name: ClassVar[str] = "numpy"
+
+    def render(self, scene: Scene, view: View) -> np.ndarray:
+        return self.layers(scene, view).image
+
+    def layers(self, scene: Scene, view: View) -> Layers:
+        camera = replace(view.camera, aspect=view.width / view.height)
+        grid = projected_grid(camera, scene.bounds())
+        sun = view.sun.direction
+        sky = sky_map(sun)
+        slopes = scene.slope_variance()
+        rough = roughness(slopes, np.zeros(2), scene.wind_speed, scene.wind_direction)
+        directions = pixel_directions(grid, camera.eye, view.width, view.height)
+        radiance = background(directions, sun, sky, rough, view, scene.depth, len(scene.cascades))
+        water = np.zeros((view.height, view.width), bool)
+        world = np.full((view.height, view.width, 2), np.nan)
+        if grid.corners is not None:
+            water, base, displaced = surface_pixels(scene, grid, camera, view.width, view.height)
+            offset = np.array(camera.offset)
+            world[water] = base[:, :2] + offset
+            pixel_angle = 2.0 * np.tan(np.radians(camera.fov) / 2.0) / view.height
+            surface = fragment_surface(scene, base, displaced, camera.eye, offset, pixel_angle)
+            radiance[water] = shade_water(surface, sun, sky, rough, view.optics, scene.depth)
+        return Layers(tonemap(radiance, view.optics.exposure), radiance, water, world, directions)
+
+
+def pixel_directions(grid: Grid, eye: np.ndarray, width: int, height: int) -> np.ndarray:
+    x = (np.arange(width) + 0.5) / width * 2.0 - 1.0
+    y = 1.0 - (np.arange(height) + 0.5) / height * 2.0
+    ndc = np.stack(np.broadcast_arrays(x[None, :], y[:, None], np.ones((height, 1))), axis=-1)
+    return normalise(unproject(np.linalg.inv(grid.view_projection), ndc) - eye)
+
+
+def background(directions: np.ndarray, sun: np.ndarray, sky: np.ndarray, rough: Roughness, view: View,
+               depth: float | None, cascades: int) -> np.ndarray:
+    up = directions[..., 2] >= 0.0
+    radiance = np.empty(directions.shape)
+    radiance[up] = sky_radiance(directions[up], sun) + sun_disc(directions[up], sun)
+    down = ~up
+    radiance[down] = shade_water(flat_surface(-directions[down], cascades), sun, sky, rough, view.optics, depth)
+    return radiance
+
+
+def grid_coordinates(width: int, height: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(u, v) of the grid's vertices in [0, 1], and its triangles (two per cell)."""
+    cols, rows = width // GRID_STEP + 1, height // GRID_STEP + 1
+    u, v = np.meshgrid(np.linspace(0.0, 1.0, cols), np.linspace(0.0, 1.0, rows))
+    index = np.arange(rows * cols).reshape(rows, cols)
+    a, b, c, d = index[:-1, :-1], index[:-1, 1:], index[1:, :-1], index[1:, 1:]
+    triangles = np.concatenate([np.stack([a, b, d], -1).reshape(-1, 3), np.stack([a, d, c], -1).reshape(-1, 3)])
+    return u.ravel(), v.ravel(), triangles
+
+
+def displace(scene: Scene, base: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    moved = base.copy()
+    for cascade in scene.cascades:
+        moved += cascade.sample("displacement", base[:, 0] + offset[0], base[:, 1] + offset[1])
+    return moved
+
+
+def waterline_clamp(scene: Scene, displaced: np.ndarray, base: np.ndarray, grid: Grid, eye: np.ndarray,
+                    offset: np.ndarray) -> np.ndarray:
+    """The paper's r_safe: near the eye, keep the surface r_safe below it (eye above the water under it)
+    or above it (eye under water), so the near plane never cuts the surface."""
+    under_eye = displace(scene, np.zeros((1, 3)), offset)[0, 2]
+    r = grid.r_safe
+    clamped = np.minimum(displaced[:, 2], eye[2] - r) if eye[2] >= under_eye else np.maximum(displaced[:, 2], eye[2] + r)
+    near = np.clip(1.0 - (np.hypot(base[:, 0], base[:, 1]) - 2.0 * r) / (6.0 * r), 0.0, 1.0)
+    out = displaced.copy()
+    out[:, 2] += near * (clamped - displaced[:, 2])
+    return out
+
+
+def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vertex stage and raster: the water mask and, at each water pixel, base and displaced positions."""
+    u, v, triangles = grid_coordinates(width, height)
+    offset = np.array(camera.offset)
+    base = grid_points(grid.corners, u, v)
+    displaced = waterline_clamp(scene, displace(scene, base, offset), base, grid, camera.eye, offset)
+    clip = np.concatenate([displaced, np.ones((len(displaced), 1))], axis=1) @ grid.view_projection.T
+    w = clip[:, 3]
+    safe_w = np.where(w > 0.0, w, 1.0)
+    ndc = clip[:, :3] / safe_w[:, None]
+    screen = np.stack([(ndc[:, 0] + 1.0) * 0.5 * width, (1.0 - ndc[:, 1]) * 0.5 * height], axis=-1)
+    coverage = rasterize(screen, np.where(w > 0.0, ndc[:, 2], 2.0), np.where(w > 0.0, 1.0 / safe_w, -1.0),
+                         triangles, width, height)
+    return coverage.mask, coverage.interpolate(triangles, base), coverage.interpolate(triangles, displaced)
+
+
+def fragment_surface(scene: Scene, base: np.ndarray, displaced: np.ndarray, eye: np.ndarray,
+                     offset: np.ndarray, pixel_angle: float) -> Surface:
+    """Per-cascade slopes and eq. 35 fades, and foam, from the tiles at the undisplaced positions."""
+    x, y = base[:, 0] + offset[0], base[:, 1] + offset[1]
+    to_eye = eye - displaced
+    distance = np.linalg.norm(to_eye, axis=1)
+    view = to_eye / distance[:, None]
+    slopes, fades = [], []
+    foam = np.zeros(len(base))
+    for cascade in scene.cascades:
+        n = cascade.sample("normal", x, y)
+        slopes.append(-n[:, :2] / np.maximum(n[:, 2:], 1e-3))
+        fades.append(unresolved(distance * pixel_angle, view[:, 2], cascade.patch / cascade.normal.shape[0]))
+        foam += cascade.sample("foam", x, y)
+    reduced = np.mod(offset, PATTERN_PERIOD)
+    pattern = foam_pattern(np.mod(base[:, 0] + reduced[0], PATTERN_PERIOD), np.mod(base[:, 1] + reduced[1], PATTERN_PERIOD))
+    return Surface(np.array(slopes), np.array(fades), view, displaced[:, 2], np.clip(foam, 0.0, 1.0), pattern)

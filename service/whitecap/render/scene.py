@@ -1,0 +1,63 @@
+"""What a renderer draws: the tiles of one time step (per cascade) and the sea figures lighting needs.
+Built in-process from an Ocean, or from a running service's tiles."""
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from whitecap.ocean import Ocean, bilinear
+from whitecap.render.lighting import tile_slope_variance
+from whitecap.render.projgrid import Bounds
+from whitecap.sea.constants import GRAVITY
+
+CHANNELS = ("displacement", "normal", "foam")
+PM_HS_PER_U2 = 0.21 / GRAVITY  # fully developed Pierson-Moskowitz: Hs = 0.21 U^2 / g
+
+
+@dataclass(frozen=True)
+class CascadeTiles:
+    patch: float  # m
+    displacement: np.ndarray  # (N, N, 3) dx, dy, h
+    normal: np.ndarray  # (N, N, 3) unit, z up
+    foam: np.ndarray  # (N, N) in [0, 1]
+
+    def sample(self, name: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        return bilinear(getattr(self, name), self.patch, x, y)
+
+
+@dataclass(frozen=True)
+class Scene:
+    t: float
+    cascades: tuple[CascadeTiles, ...]
+    wind_speed: float  # m/s; the glint's slope variance tail (Cox-Munk)
+    wind_direction: float  # degrees
+    depth: float | None  # sea floor, m; None: deep
+    hs: float  # m
+
+    def bounds(self) -> Bounds:
+        """Heights and horizontal reach of this frame: sums of each cascade's extremes."""
+        lower = sum(float(c.displacement[..., 2].min()) for c in self.cascades)
+        upper = sum(float(c.displacement[..., 2].max()) for c in self.cascades)
+        reach = sum(float(np.abs(c.displacement[..., :2]).max()) for c in self.cascades)
+        return Bounds(min(lower, 0.0), max(upper, 0.0), reach)
+
+    def slope_variance(self) -> np.ndarray:
+        """(cascades, 2) mean-square slopes in x and y."""
+        return np.array([tile_slope_variance(c.normal) for c in self.cascades])
+
+
+def wind_for(wind_speed: float | None, hs: float) -> float:
+    """The sea's wind, or the wind of a fully developed sea of this Hs when it has none."""
+    if wind_speed is not None:
+        return float(wind_speed)
+    return math.sqrt(max(hs, 0.0) / PM_HS_PER_U2)
+
+
+def scene_from_ocean(ocean: Ocean, t: float) -> Scene:
+    frame = ocean.frame(t, CHANNELS)
+    cascades = tuple(CascadeTiles(patch, np.asarray(f["displacement"], float), np.asarray(f["normal"], float),
+                                  np.asarray(f["foam"], float)) for f, patch in zip(frame.cascades, frame.patches))
+    sea = ocean.sea
+    hs = ocean.report().hs_grid
+    return Scene(float(t), cascades, wind_for(sea.wind_speed_u10, hs), float(sea.wind_direction), sea.depth, hs)

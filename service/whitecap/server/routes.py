@@ -1,0 +1,164 @@
+"""The HTTP contract: /v1/health, /v1/info, /v1/sea, /v1/clock, /v1/stats, /v1/tiles/{channel}, /v1/query."""
+
+import asyncio
+import json
+import secrets
+import time
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, Header, Query, Request, Response
+from pydantic import BaseModel, ConfigDict, Field, FiniteFloat
+
+from whitecap.opencl import CHANNELS
+from whitecap.sea import SeaState
+from whitecap.server import query, tiles
+from whitecap.server.errors import ApiError, field_error, from_value_error
+from whitecap.server.service import Service
+from whitecap.server.simulation import SimFrame
+from whitecap.settings import Output
+
+router = APIRouter(prefix="/v1")
+IMMUTABLE = "public, max-age=31536000, immutable"
+
+
+def service_of(request: Request) -> Service:
+    return request.app.state.service
+
+
+ServiceDep = Annotated[Service, Depends(service_of)]
+
+
+def authorised(service: ServiceDep, authorization: Annotated[str | None, Header()] = None) -> None:
+    """Mutations need `Authorization: Bearer TOKEN` when the service was started with --token."""
+    token = service.options.token
+    if token is None:
+        return
+    scheme, _, given = (authorization or "").partition(" ")
+    if scheme.lower() != "bearer" or not secrets.compare_digest(given.strip().encode(), token.encode()):
+        raise ApiError(401, "header.authorization", "header.authorization: this change needs "
+                                                    "'Authorization: Bearer <token>' with the service's --token")
+
+
+class ClockUpdate(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    t: FiniteFloat | None = Field(None, description="jump to this sim time, s")
+    paused: bool | None = None
+    rate: FiniteFloat | None = Field(None, ge=0.0, description="sim seconds per wall second")
+
+
+@router.get("/health")
+async def health(service: ServiceDep) -> dict:
+    latest = service.live().latest
+    return {"status": "ok", "t": service.clock.now(), "frame": None if latest is None else latest.index,
+            "uptime": round(time.monotonic() - service.started, 3),
+            "subscribers": len(service.live().subscribers)}
+
+
+@router.get("/info")
+async def info(service: ServiceDep) -> dict:
+    return service.info()
+
+
+@router.get("/stats")
+async def stats(service: ServiceDep) -> dict:
+    return service.stats()
+
+
+@router.get("/sea")
+async def get_sea(service: ServiceDep) -> dict:
+    return service.sea_state()
+
+
+@router.put("/sea", dependencies=[Depends(authorised)])
+async def put_sea(service: ServiceDep, sea: SeaState) -> dict:
+    try:
+        await service.replace_sea(sea)
+    except ValueError as error:
+        raise from_value_error(error, "body") from None
+    return service.sea_state()
+
+
+@router.get("/clock")
+async def get_clock(service: ServiceDep) -> dict:
+    return service.clock_state()
+
+
+@router.put("/clock", dependencies=[Depends(authorised)])
+async def put_clock(service: ServiceDep, update: ClockUpdate) -> dict:
+    if update.rate is not None and update.rate > service.limits.max_clock_rate:
+        raise field_error("body.rate", f"must be in [0, {service.limits.max_clock_rate}] "
+                                       f"(--max-clock-rate), got {update.rate}")
+    service.clock.update(update.t, update.paused, update.rate)
+    service.live().wake()
+    return service.clock_state()
+
+
+@router.get("/tiles/{channel}", response_class=Response, responses={200: {"content": {
+    "application/octet-stream": {}, "application/x-npy": {}, "image/x-exr": {}, "image/png": {}}}})
+async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.TileParams, Query()],
+               request: Request) -> Response:
+    region = tiles.resolve_region(params, service.sim.size, service.sim.cascade_count,
+                                  service.limits.max_tile_samples)
+    if params.config is not None and params.config != service.config_id():
+        raise field_error("query.config", f"the service now runs config {service.config_id()} "
+                                          f"(sea version {service.sim.sea_version}), not {params.config}", 409)
+    etag = None
+    if params.t is not None:
+        etag = tiles.strong_etag(service.config_id(), channel, params.t, params, region)
+        if tiles.etag_matches(request.headers.get("if-none-match"), etag):
+            return Response(status_code=304, headers={"ETag": etag, "Cache-Control": IMMUTABLE})
+    frame = await service.frame(params.t, {params.cascade: frozenset({channel})})
+    if etag is not None:  # the sea may have changed while this waited
+        etag = tiles.strong_etag(service.config_id(frame.sea_version), channel, params.t, params, region)
+    headers = _tile_headers(service, frame, channel, params, region)
+    preview = (0.0, 1.0)
+    if params.format == "png":
+        preview = tiles.preview_range(channel, service.sim.ocean().report().hs_grid)
+        headers["X-Whitecap-Range"] = f"{preview[0]!r},{preview[1]!r}"
+    body = await asyncio.to_thread(_render, frame, channel, params, region, preview)
+    headers.update({"ETag": etag, "Cache-Control": IMMUTABLE} if etag else {"Cache-Control": "no-store"})
+    return Response(body, media_type=tiles.MEDIA[params.format], headers=headers)
+
+
+def _render(frame: SimFrame, channel: str, params: tiles.TileParams, region: tiles.Region,
+            preview: tuple[float, float]) -> bytes:
+    tile = tiles.cut(frame.fields[params.cascade][channel], region, channel)
+    meta = {"channel": channel, "t": repr(frame.t), "frame": str(frame.index), "cascade": str(params.cascade),
+            "lod": str(params.lod)}
+    return tiles.encode(tile, params.format, params.dtype, meta, preview)
+
+
+def _tile_headers(service: Service, frame: SimFrame, channel: str, params: tiles.TileParams,
+                  region: tiles.Region) -> dict[str, str]:
+    patch = frame.patches[params.cascade]
+    spacing = patch / service.sim.size
+    rows, cols = region.shape
+    components = CHANNELS[channel]
+    centre = (region.factor - 1) / 2.0
+    return {
+        "X-Whitecap-Channel": channel,
+        "X-Whitecap-Shape": ",".join(map(str, (rows, cols) if components == 1 else (rows, cols, components))),
+        "X-Whitecap-Dtype": "u16" if params.format == "png" else params.dtype,
+        "X-Whitecap-T": repr(frame.t),
+        "X-Whitecap-Frame": str(frame.index),
+        "X-Whitecap-Sea-Version": str(frame.sea_version),
+        "X-Whitecap-Cascade": str(params.cascade),
+        "X-Whitecap-Patch": repr(patch),
+        "X-Whitecap-Lod": str(params.lod),
+        "X-Whitecap-Region": f"{region.x},{region.y},{region.w},{region.h}",
+        "X-Whitecap-Spacing": repr(spacing * region.factor),
+        "X-Whitecap-Origin": f"{(region.x + centre) * spacing!r},{(region.y + centre) * spacing!r}",
+        "X-Whitecap-Config": service.config_id(frame.sea_version),
+    }
+
+
+@router.post("/query")
+async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
+    if len(body.points) > service.limits.max_points:
+        raise field_error("body.points", f"at most {service.limits.max_points} points per call "
+                                         f"(--max-points), got {len(body.points)}")
+    demand = {c: query.OUTPUTS for c in range(service.sim.cascade_count)}
+    frame = await service.frame(body.t, demand)
+    content = await asyncio.to_thread(lambda: json.dumps(query.answer(frame, body.points)))
+    return Response(content, media_type="application/json")

@@ -1,0 +1,125 @@
+"""One running service: the simulation, its shared clock, the live loop and the shared-memory ring."""
+
+import hashlib
+import json
+import time
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from whitecap.config import OceanConfig
+from whitecap.opencl import CHANNELS
+from whitecap.runtime import list_devices
+from whitecap.sea import SeaState
+from whitecap.server.clock import SimClock
+from whitecap.server.errors import ApiError
+from whitecap.server.loop import LiveLoop
+from whitecap.server.options import ServiceOptions
+from whitecap.server.ring import RingGeometry, ShmRing
+from whitecap.server.simulation import Demand, SimFrame, Simulation
+
+
+class Service:
+    def __init__(self, config: OceanConfig, options: ServiceOptions) -> None:
+        self.options, self.limits = options, options.limits
+        self.sim = Simulation(config, options.backend, options.device)
+        self.clock = SimClock()
+        self.ring: ShmRing | None = None
+        self.loop: LiveLoop | None = None
+        self.started = time.monotonic()
+        self._pending = 0
+        self._config_ids: dict[int, str] = {}
+
+    async def open(self) -> None:
+        """Opens the OpenCL context (on the worker), then the ring, then starts the live loop."""
+        await self.sim.open()
+        name = self.options.shm_name
+        if name is not None:
+            geometry = RingGeometry(self.sim.size, self.sim.ocean().patches, self.options.shm_channels,
+                                    self.options.shm_slots)
+            self.ring = ShmRing(name, geometry)
+        self.loop = LiveLoop(self.sim, self.clock, self.limits.max_rate, self.ring, self.options.shm_channels,
+                             min(self.options.fps, self.limits.max_rate))
+        self.loop.start()
+
+    async def close(self) -> None:
+        if self.loop is not None:
+            await self.loop.stop()
+        if self.ring is not None:
+            await self.sim.call(self.ring.close)
+            self.ring = None
+        await self.sim.close()
+
+    @property
+    def config(self) -> OceanConfig:
+        return self.sim.config
+
+    def live(self) -> LiveLoop:
+        if self.loop is None:
+            raise RuntimeError("the service is not open")
+        return self.loop
+
+    def config_id(self, version: int | None = None) -> str:
+        """A hash of everything that decides a frame's bits: the config and the engine."""
+        version = self.sim.sea_version if version is None else version
+        if version not in self._config_ids:
+            key = {"config": self.sim.configs[version].as_dict(), "engine": self.sim.engine_identity()}
+            self._config_ids[version] = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
+        return self._config_ids[version]
+
+    @asynccontextmanager
+    async def _admitted(self) -> AsyncIterator[None]:
+        if self._pending >= self.limits.max_pending:
+            raise ApiError(429, None, f"{self._pending} computations are already waiting (limit "
+                                      f"{self.limits.max_pending}, --max-pending); retry shortly")
+        self._pending += 1
+        try:
+            yield
+        finally:
+            self._pending -= 1
+
+    async def frame(self, t: float | None, demand: Demand) -> SimFrame:
+        """The frame at an explicit t (deterministic, archive ocean) or now (the live loop's)."""
+        async with self._admitted():
+            if t is None:
+                return await self.live().frame_now(demand)
+            return await self.sim.call(self.sim.compute_at, t, demand)
+
+    async def replace_sea(self, sea: SeaState) -> None:
+        await self.sim.replace_sea(sea)
+        self.live().broadcast({"type": "sea", **self.sea_state()})
+
+    def sea_state(self) -> dict:
+        return {"version": self.sim.sea_version, "config_id": self.config_id(),
+                "sea": self.config.sea.model_dump(mode="json"), "report": self.sim.ocean().report().as_dict()}
+
+    def clock_state(self) -> dict:
+        state = self.clock.state()
+        latest = self.live().latest
+        return {"t": state.t, "paused": state.paused, "rate": state.rate, "version": state.version,
+                "frame": None if latest is None else latest.index, "frame_t": None if latest is None else latest.t}
+
+    def info(self) -> dict:
+        ocean = self.sim.ocean()
+        backend = ocean.backend
+        return {
+            "whitecap": self.sim.engine_identity()["whitecap"],
+            "backend": backend.name,
+            "device": backend.runtime.info.label if backend.name == "opencl" else "numpy float64 reference",
+            "devices": [d.label for d in list_devices()],
+            "config": self.config.as_dict(),
+            "config_id": self.config_id(),
+            "sea_version": self.sim.sea_version,
+            "report": ocean.report().as_dict(),
+            "cascades": [{"index": c.index, "patch": c.patch, "size": c.size, "spacing": c.spacing,
+                          "band": list(c.band)} for c in ocean.plan.cascades],
+            "channels": dict(CHANNELS),
+            "limits": self.limits.model_dump(),
+            "auth": self.options.token is not None,
+            "shm": None if self.ring is None else {
+                "name": self.ring.name, "slots": self.ring.geometry.slots, "channels": self.ring.geometry.channels,
+                "bytes": self.ring.geometry.total_bytes, "rate": self.live().ring_rate},
+        }
+
+    def stats(self) -> dict:
+        return {**self.live().stats(), "compute": {**self.sim.stats, "outputs": dict(self.sim.computed)},
+                "pending": self._pending}

@@ -1,0 +1,119 @@
+"""The WebSocket protocol (clients/PROTOCOL.md): subscriptions, the binary frame message, and the
+latest-wins mailbox that keeps a slow client from queueing frames or slowing anyone else."""
+
+import asyncio
+import json
+import struct
+from collections import deque
+from dataclasses import dataclass
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, field_validator
+
+from whitecap.opencl import CHANNELS
+from whitecap.server.simulation import SimFrame
+from whitecap.server.tiles import NUMPY, Region, cut
+from whitecap.settings import OUTPUTS, Output
+
+MAGIC = b"WCF1"
+FRAME_HEADER = struct.Struct("<4sHHQdIB3x")  # magic, header bytes, entries, frame, t, sea version, lod
+ENTRY = struct.Struct("<BBBBHHII")  # channel, cascade, components, dtype, width, height, offset, bytes
+DTYPE_CODES = {"f32": 0, "f16": 1}
+CONTROL_BACKLOG = 16
+
+
+class Subscription(BaseModel):
+    """The client's subscribe message; send it again at any time to change what it receives."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    type: Literal["subscribe"]
+    channels: tuple[Output, ...] = Field(min_length=1)
+    cascades: tuple[Annotated[int, Field(ge=0, le=3)], ...] | None = Field(
+        None, min_length=1, description="indices; omitted: all")
+    lod: int = Field(0, ge=0, le=12)
+    dtype: Literal["f32", "f16"] = "f32"
+    rate: float = Field(30.0, gt=0.0, description="most frames per second, Hz")
+
+    @field_validator("channels")
+    @classmethod
+    def _ordered(cls, channels: tuple[str, ...]) -> tuple[str, ...]:
+        return tuple(name for name in OUTPUTS if name in channels)
+
+    @field_validator("cascades")
+    @classmethod
+    def _sorted(cls, cascades: tuple[int, ...] | None) -> tuple[int, ...] | None:
+        return None if cascades is None else tuple(sorted(set(cascades)))
+
+
+@dataclass(frozen=True)
+class View:
+    """What one message holds; subscribers with equal views share one encoding per frame."""
+
+    channels: tuple[str, ...]
+    cascades: tuple[int, ...]
+    lod: int
+    dtype: str
+
+    @property
+    def demand(self) -> dict[int, frozenset[str]]:
+        return {c: frozenset(self.channels) for c in self.cascades}
+
+
+def _samples(array: np.ndarray, name: str, view: View) -> np.ndarray:
+    if view.lod:
+        array = cut(array, Region(0, 0, array.shape[1], array.shape[0], view.lod), name)
+    return np.ascontiguousarray(array, NUMPY[view.dtype])
+
+
+def encode_frame(frame: SimFrame, view: View) -> bytes:
+    arrays = [(c, name, _samples(frame.fields[c][name], name, view)) for c in view.cascades for name in view.channels]
+    header_bytes = FRAME_HEADER.size + ENTRY.size * len(arrays)
+    parts, entries, at = [], [], header_bytes
+    for cascade, name, array in arrays:
+        rows, cols = array.shape[:2]
+        entries.append(ENTRY.pack(OUTPUTS.index(name), cascade, CHANNELS[name], DTYPE_CODES[view.dtype],
+                                  cols, rows, at, array.nbytes))
+        pad = -array.nbytes % 8
+        parts += [memoryview(array).cast("B"), b"\0" * pad]
+        at += array.nbytes + pad
+    head = FRAME_HEADER.pack(MAGIC, header_bytes, len(arrays), frame.index, frame.t, frame.sea_version, view.lod)
+    return b"".join([head, *entries, *parts])
+
+
+class Mailbox:
+    """Control texts in order (bounded), plus one slot for the newest frame: a frame not yet sent
+    when the next arrives is dropped and counted."""
+
+    def __init__(self) -> None:
+        self._texts: deque[str] = deque(maxlen=CONTROL_BACKLOG)
+        self._frame: bytes | None = None
+        self._ready = asyncio.Event()
+        self.dropped = 0
+        self.sent = 0
+
+    def put_frame(self, message: bytes) -> None:
+        if self._frame is not None:
+            self.dropped += 1
+        self._frame = message
+        self._ready.set()
+
+    def put_text(self, message: dict) -> None:
+        self._texts.append(json.dumps(message))
+        self._ready.set()
+
+    @property
+    def pending(self) -> int:
+        return len(self._texts) + (self._frame is not None)
+
+    async def get(self) -> str | bytes:
+        while not self.pending:
+            self._ready.clear()
+            await self._ready.wait()
+        if self._texts:
+            return self._texts.popleft()
+        message, self._frame = self._frame, None
+        self.sent += 1
+        return message  # type: ignore[return-value]
+

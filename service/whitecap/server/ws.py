@@ -1,0 +1,106 @@
+"""WebSocket /v1/stream: hello, then subscribe (any time again), then one binary message per frame.
+A bad message gets {"type": "error", ...} and close code 4000 + the HTTP status it would have had."""
+
+import asyncio
+import contextlib
+
+from fastapi import APIRouter, WebSocket
+from pydantic import ValidationError
+from starlette.websockets import WebSocketDisconnect
+
+from whitecap.server.errors import ApiError, field_error, from_validation
+from whitecap.server.loop import Subscriber
+from whitecap.server.service import Service
+from whitecap.server.stream import FRAME_HEADER, Mailbox, Subscription, View
+
+router = APIRouter()
+PROTOCOL_VERSION = 1
+SUBSCRIBE_WITHIN = 30.0  # s: a connection that never subscribes is closed (4408)
+
+
+def _view(service: Service, text: str | None) -> tuple[View, float]:
+    if text is None:
+        raise field_error("message", "send the subscribe message as JSON text, not binary", 400)
+    try:
+        subscription = Subscription.model_validate_json(text)
+    except ValidationError as error:
+        raise from_validation(error, "message") from None
+    count, limits = service.sim.cascade_count, service.limits
+    cascades = subscription.cascades or tuple(range(count))
+    if cascades[-1] >= count:
+        raise field_error("message.cascades", f"indices must be below {count}, got {list(cascades)}")
+    if subscription.rate > limits.max_rate:
+        raise field_error("message.rate", f"must be in (0, {limits.max_rate}] Hz (--max-rate), got {subscription.rate}")
+    if (1 << subscription.lod) > service.sim.size:
+        raise field_error("message.lod", f"2^lod must not exceed N = {service.sim.size}, got {subscription.lod}")
+    return View(subscription.channels, cascades, subscription.lod, subscription.dtype), subscription.rate
+
+
+def _hello(service: Service) -> dict:
+    return {"type": "hello", "protocol": PROTOCOL_VERSION, "size": service.sim.size,
+            "patches": list(service.sim.ocean().patches), "sea_version": service.sim.sea_version,
+            "config_id": service.config_id(), "max_rate": service.limits.max_rate,
+            "frame_header_bytes": FRAME_HEADER.size}
+
+
+async def _pump(websocket: WebSocket, mailbox: Mailbox) -> None:
+    with contextlib.suppress(WebSocketDisconnect, RuntimeError, OSError):
+        while True:
+            message = await mailbox.get()
+            if isinstance(message, str):
+                await websocket.send_text(message)
+            else:
+                await websocket.send_bytes(message)
+
+
+@router.websocket("/v1/stream")
+async def stream(websocket: WebSocket) -> None:
+    service: Service = websocket.app.state.service
+    loop = service.live()
+    await websocket.accept()
+    await websocket.send_json(_hello(service))
+    subscriber: Subscriber | None = None
+    pump: asyncio.Task | None = None
+    try:
+        while True:
+            message = await _receive(websocket, first=subscriber is None)
+            if message["type"] == "websocket.disconnect":
+                return
+            view, rate = _view(service, message.get("text"))
+            if subscriber is None:
+                if len(loop.subscribers) >= service.limits.max_subscribers:
+                    raise ApiError(429, None, f"the service already has {len(loop.subscribers)} subscribers "
+                                              f"(limit {service.limits.max_subscribers}, --max-subscribers)")
+                subscriber = loop.add(view, rate)
+                pump = asyncio.create_task(_pump(websocket, subscriber.mailbox))
+            else:
+                loop.change(subscriber, view, rate)
+            subscriber.mailbox.put_text({"type": "subscribed", "id": subscriber.id, "channels": view.channels,
+                                         "cascades": view.cascades, "lod": view.lod, "dtype": view.dtype,
+                                         "rate": rate})
+    except ApiError as error:
+        await _stop(pump)
+        with contextlib.suppress(WebSocketDisconnect, RuntimeError, OSError):
+            await websocket.send_json({"type": "error", **error.body()})
+            await websocket.close(4000 + error.status, error.message[:120])
+    except WebSocketDisconnect:
+        pass
+    finally:
+        if subscriber is not None:
+            loop.remove(subscriber)
+        await _stop(pump)
+
+
+async def _receive(websocket: WebSocket, first: bool) -> dict:
+    if not first:
+        return await websocket.receive()
+    try:
+        return await asyncio.wait_for(websocket.receive(), SUBSCRIBE_WITHIN)
+    except TimeoutError:
+        raise ApiError(408, "message", f"message: send a subscribe message within {SUBSCRIBE_WITHIN:.0f} s") from None
+
+
+async def _stop(pump: asyncio.Task | None) -> None:
+    if pump is not None:
+        pump.cancel()
+        await asyncio.gather(pump, return_exceptions=True)

@@ -1,0 +1,28 @@
+"""--profile: a profiling queue keeps each command's event under its stage; a plain queue keeps none."""
+
+import pytest
+
+from whitecap import Ocean
+from whitecap.bench.grid import WHITECAP, Case
+from whitecap.bench.profile import profile_case, profile_table
+from whitecap.config import load_config
+
+CONFIG = load_config(None)
+
+
+@pytest.mark.parametrize("outputs, normals", [("height", None), ("frame", "finite-difference"), ("all", "spectral")])
+def test_profile_counts_launches_and_times_every_stage(device, outputs, normals):
+    case = Case(WHITECAP, device, 32, 1, outputs, normals)
+    profile = profile_case(CONFIG, case, t=50.0, frames=4)
+    assert profile.launches >= 3.0  # evolve+rows, columns, surface at least
+    assert {"fft rows + evolve", "fft columns", "surface", "download"} <= set(profile.stages_ms)
+    assert all(ms > 0.0 for ms in profile.stages_ms.values())
+    assert 0.0 < profile.device_ms <= profile.wall_ms * 1.05 + 0.05  # an in-order queue, finished in frame()
+    assert "launches/frame" in profile_table([profile]).terminal()
+
+
+def test_without_profiling_no_event_is_kept(device):
+    with Ocean(CONFIG.sea, size=32, device=device) as ocean:
+        ocean.frame(1.0, ("height", "normal"))
+        assert ocean.backend.runtime.events == []
+        assert not ocean.backend.runtime.profiling

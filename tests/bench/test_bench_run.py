@@ -1,0 +1,64 @@
+"""A whole bench run on a tiny grid: every case timed, compared, counted, and written to its files."""
+
+import functools
+import json
+
+import pytest
+
+from whitecap.bench.grid import REFERENCE, WHITECAP, Grid
+from whitecap.bench.output import Extras, write_outputs
+from whitecap.bench.peers import available_peers
+from whitecap.bench.run import Plan, run
+from whitecap.bench.timing import Budget
+from whitecap.config import load_config
+from whitecap.runtime import choose_device
+
+TINY = Budget(warmup=1, min_repeats=2, floor_repeats=2, seconds=0.0, max_seconds=0.02)
+
+
+@functools.cache
+def bench(device: str) -> tuple[Plan, list]:
+    """One run per device, shared by the tests of this file."""
+    info = choose_device(device)[0]
+    peers, _ = available_peers([info])
+    grid = Grid(sizes=(16, 32), cascades=(1, 3), outputs=("height", "frame", "all"), devices=(device,))
+    plan = Plan(load_config(None), grid, tuple(p for p in peers if p.name.startswith("numpy")), TINY, t=30.0)
+    return plan, run(plan)
+
+
+def test_every_case_is_timed_and_compared(device):
+    plan, results = bench(device)
+    # per N: 2 cascades x (height, frame fd, frame spectral, all fd, all spectral) on the device,
+    # 3 float64 cases (no foam), 2 NumPy peers
+    assert len(results) == 2 * (10 + 3 + 2)
+    for r in results:
+        assert r.timing is not None and r.timing.repeats >= 2 and r.note == "", r.case
+        assert r.resolution.height is not None and 0.0 < r.resolution.height < 1.0, r.case
+        if r.case.cascades > 1:
+            assert r.resolution.normal_deg is None  # the band split moves with N: summed height only
+        elif r.case.outputs in ("frame", "all"):
+            assert r.resolution.normal_deg is not None and r.resolution.normal_deg > 0.0
+        if r.case.implementation == WHITECAP:
+            assert r.errors.height < 1e-5 and r.launches >= 3 * r.case.cascades, r.case
+        if r.case.implementation == REFERENCE:
+            assert r.errors.height == 0.0 and r.launches is None
+        if r.case.implementation == "numpy float64":
+            assert r.errors.height < 1e-12
+
+
+def test_the_files_hold_the_run(device, tmp_path):
+    plan, results = bench(device)
+    extras = Extras(("pyfftw: not installed (pip install 'whitecap[peers]')",), (), ())
+    text = write_outputs(tmp_path, plan, results, extras, [choose_device(device)[0]])
+    assert "Run time against error" in text and "Issue 7 targets" in text and "CPU:" in text
+    markdown = (tmp_path / "bench.md").read_text()
+    assert markdown.count("| whitecap |") == 20 and "not run: pyfftw" in markdown
+    data = json.loads((tmp_path / "bench.json").read_text())
+    assert len(data["results"]) == len(results) and data["machine"]["date"]
+    assert data["config"] == plan.config.as_dict()
+    pytest.importorskip("matplotlib")
+    from PIL import Image
+
+    with Image.open(tmp_path / "bench.png") as image:
+        assert image.format == "PNG" and image.size[0] > 1000
+        assert "CPU:" in image.info["Description"] and "date:" in image.info["Description"]

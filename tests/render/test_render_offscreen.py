@@ -1,0 +1,116 @@
+"""The NumPy offscreen renderer: a glint towards the sun's mirror direction, a calm sea that mirrors the
+sky, foam that brightens the folds (J < 0), finite pictures far from the origin."""
+
+import dataclasses
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from whitecap import Ocean, SeaState
+from whitecap.render import Camera, Sun, View
+from whitecap.render.numpy_renderer import NumpyRenderer
+from whitecap.render.scene import scene_from_ocean
+
+SCREENS = Path("/tmp/whitecap-screens")
+WIDTH, HEIGHT = 256, 144
+
+
+def save(image: np.ndarray, tmp_path: Path, name: str) -> None:
+    from PIL import Image
+
+    Image.fromarray(image).save(tmp_path / name)
+    SCREENS.mkdir(parents=True, exist_ok=True)
+    shutil.copy(tmp_path / name, SCREENS / name)
+
+
+def scene(device: str, sea: SeaState, t: float = 20.0, **settings):
+    with Ocean(sea, device=device, **{"size": 128, "patch": 400.0, **settings}) as ocean:
+        return scene_from_ocean(ocean, t)
+
+
+def luminance(radiance: np.ndarray) -> np.ndarray:
+    return radiance @ np.array([0.2126, 0.7152, 0.0722])
+
+
+def test_the_glint_lies_near_the_suns_mirror_direction(device, tmp_path):
+    sea_scene = scene(device, SeaState(spectrum="jonswap", wind_speed=8.0, fetch=50e3), cascades=2)
+    for azimuth in (0.0, 35.0):
+        sun = Sun(elevation=12.0, azimuth=azimuth)
+        view = View(Camera((0.0, 0.0, 40.0), yaw=azimuth + 10.0, pitch=-15.0), WIDTH, HEIGHT, sun)
+        layers = NumpyRenderer().layers(sea_scene, view)
+        save(layers.image, tmp_path, f"offscreen_glint_{azimuth:.0f}.png")
+        assert np.isfinite(layers.radiance).all()
+        light = np.where(layers.water, luminance(layers.radiance), -np.inf)
+        brightest = light >= np.quantile(light[layers.water], 0.995)
+        # the glitter column: the sun's azimuth, from its mirror point up towards the horizon
+        d = layers.directions[brightest]
+        azimuths = np.degrees(np.arctan2(d[:, 1], d[:, 0]))
+        elevations = np.degrees(np.arcsin(d[:, 2]))
+        assert abs(np.median(azimuths) - azimuth) < 2.0, np.median(azimuths)
+        assert np.all(np.abs(azimuths - azimuth) < 8.0)
+        assert np.all((elevations > -sun.elevation - 4.0) & (elevations < 0.0))
+        # and the glint is far brighter than the water looking away from it
+        assert np.median(light[brightest]) > 5.0 * np.median(light[layers.water])
+
+
+def test_a_calm_sea_mirrors_the_sky(device, tmp_path):
+    calm = scene(device, SeaState(spectrum="phillips", wind_speed=0.0))
+    view = View(Camera((0.0, 0.0, 10.0), yaw=60.0, pitch=0.0), WIDTH, HEIGHT, Sun(20.0, 0.0))
+    layers = NumpyRenderer().layers(calm, view)
+    save(layers.image, tmp_path, "offscreen_calm.png")
+    d = layers.directions
+    water = layers.water & (d[..., 2] < -0.02)
+    # the pixel whose ray is the mirror image of this one sees the sky the water reflects
+    rows, cols = np.nonzero(water)
+    horizon = (HEIGHT - 1) / 2.0
+    mirror_rows = np.round(2 * horizon - rows).astype(int)
+    inside = (mirror_rows >= 0) & (mirror_rows < HEIGHT)
+    reflected = luminance(layers.radiance[rows[inside], cols[inside]])
+    sky = luminance(layers.radiance[mirror_rows[inside], cols[inside]])
+    cosine = -d[rows[inside], cols[inside], 2]
+    fresnel = 0.02 + 0.98 * (1.0 - cosine) ** 5
+    assert np.corrcoef(reflected, fresnel * sky)[0, 1] > 0.98
+    assert np.all(reflected >= 0.9 * fresnel * sky)  # the reflection, plus light from inside the water
+    assert np.median(np.abs(reflected - fresnel * sky) / reflected) < 0.35
+
+
+def test_foam_brightens_the_folds(device, tmp_path):
+    sea = SeaState(spectrum="phillips", wind_speed=20.0)
+    foamy = scene(device, sea, t=30.0, chop=3.0, patch=200.0)
+    with Ocean(sea, device=device, size=128, patch=200.0, chop=3.0) as twin:
+        jacobian = twin.frame(30.0, ("jacobian",)).cascade(0)["jacobian"]
+    iy, ix = np.unravel_index(np.argmin(jacobian), jacobian.shape)
+    above_fold = (ix * 200.0 / 128, iy * 200.0 / 128, 12.0)  # looking down on the deepest fold
+    view = View(Camera(above_fold, yaw=150.0, pitch=-89.0), WIDTH, HEIGHT, Sun(40.0, 0.0))
+    bare = dataclasses.replace(foamy, cascades=tuple(dataclasses.replace(c, foam=np.zeros_like(c.foam))
+                                                      for c in foamy.cascades))
+    with_foam, without = NumpyRenderer().layers(foamy, view), NumpyRenderer().layers(bare, view)
+    save(with_foam.image, tmp_path, "offscreen_foam.png")
+    water = with_foam.water
+    x, y = with_foam.world[water][:, 0], with_foam.world[water][:, 1]
+    from whitecap.ocean import bilinear
+
+    folded = bilinear(jacobian, 200.0, x, y) < 0.0
+    assert folded.sum() > 10, "the test sea must fold somewhere in view"
+    gain = luminance(with_foam.radiance[water]) - luminance(without.radiance[water])
+    assert np.all(gain[folded] > 1e-3) and np.mean(gain[folded]) > 0.05
+    smooth = bilinear(jacobian, 200.0, x, y) > 1.0
+    foam_there = bilinear(foamy.cascades[0].foam, 200.0, x, y) < 1e-3
+    assert (smooth & foam_there).sum() > 20 and np.abs(gain[smooth & foam_there]).max() < 0.01
+
+
+def test_far_from_the_origin_the_picture_has_no_holes(device, tmp_path):
+    sea_scene = scene(device, SeaState(spectrum="jonswap", wind_speed=10.0, fetch=100e3), cascades=2)
+    pictures = {}
+    for name, x in (("home", 0.0), ("far", 1.0e6)):
+        view = View(Camera((x, 0.7 * x, 15.0), yaw=30.0, pitch=-10.0), WIDTH, HEIGHT, Sun(25.0, 100.0))
+        pictures[name] = NumpyRenderer().layers(sea_scene, view)
+        assert np.isfinite(pictures[name].radiance).all()
+    save(pictures["far"].image, tmp_path, "offscreen_1000km.png")
+    below = pictures["home"].directions[..., 2] < -math.sin(math.radians(1.0))
+    for layers in pictures.values():
+        assert layers.water[below].mean() > 0.999
+    assert not np.array_equal(pictures["home"].image, pictures["far"].image)

@@ -1,0 +1,50 @@
+"""Real services for the server tests: `whitecap serve` in a subprocess on a free loopback port, ready
+once /v1/health answers; the clients come from clients/python on the repo path."""
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO / "clients" / "python"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from service_process import SEA, ServiceProcess  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def service_pool(tmp_path_factory: pytest.TempPathFactory):
+    """Long-lived services shared by read-only tests, one per (device, arguments)."""
+    started: dict[tuple, ServiceProcess] = {}
+
+    def get(device: str, *args: str) -> ServiceProcess:
+        key = (device, args)
+        if key not in started:
+            started[key] = ServiceProcess.start(tmp_path_factory.mktemp("service"), device, *args)
+        return started[key]
+
+    yield get
+    for process in started.values():
+        process.stop()
+
+
+@pytest.fixture
+def start_service(tmp_path: Path):
+    """Services of one test, stopped (and checked to stop cleanly) at its end."""
+    started: list[ServiceProcess] = []
+
+    def start(device: str, *args: str, sea: tuple[str, ...] = SEA) -> ServiceProcess:
+        process = ServiceProcess.start(tmp_path / f"service{len(started)}", device, *args, sea=sea)
+        started.append(process)
+        return process
+
+    yield start
+    for process in started:
+        process.stop()
+
+
+@pytest.fixture
+def shared_service(service_pool, device: str) -> ServiceProcess:
+    """N = 32, two cascades: for tests that only read."""
+    return service_pool(device, "--size", "32", "--cascades", "2", "--patch", "400")
