@@ -15,26 +15,19 @@ inline cfloat evolved_height(float4 h0, double omega, double t) {
     return cmul((cfloat)(h0.x, h0.y), cconj(rotor)) + cmul((cfloat)(h0.z, h0.w), rotor);
 }
 
-/* Field codes as in whitecap/fields.py: h, Dx, Dy, dh/dx, dh/dy, dDx/dx, dDy/dy, dDx/dy. */
-inline cfloat spectral_multiplier(int field, float kx, float ky) {
-    float k = hypot(kx, ky);
-    float inv_k = k > 0.0f ? 1.0f / k : 0.0f;
-    switch (field) {
-        case 0: return (cfloat)(1.0f, 0.0f);
-        case 1: return (cfloat)(0.0f, kx * inv_k);
-        case 2: return (cfloat)(0.0f, ky * inv_k);
-        case 3: return (cfloat)(0.0f, kx);
-        case 4: return (cfloat)(0.0f, ky);
-        case 5: return (cfloat)(-kx * kx * inv_k, 0.0f);
-        case 6: return (cfloat)(-ky * ky * inv_k, 0.0f);
-        case 7: return (cfloat)(-kx * ky * inv_k, 0.0f);
-        default: return (cfloat)(0.0f, 0.0f);
-    }
+/* Every field's spectral multiplier (whitecap/fields.py) is one of these terms, or i times one. */
+inline float8 multiplier_basis(float kx, float ky) {
+    float k2 = kx * kx + ky * ky;
+    float inv_k = k2 > 0.0f ? rsqrt(k2) : 0.0f;
+    return (float8)(1.0f, kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k, -kx * ky * inv_k);
 }
 
-/* Two real fields in one complex spectrum, A + iB. */
-inline cfloat packed_spectrum(int2 codes, cfloat h, float kx, float ky) {
-    return cmul(spectral_multiplier(codes.x, kx, ky), h) + cmul_i(cmul(spectral_multiplier(codes.y, kx, ky), h));
+/* Two real fields in one complex spectrum, A + iB = (M_A + i M_B) h; weights: (re over the basis,
+   im over the basis), built by Packing.weights. Branch-free so that it vectorises. */
+inline cfloat packed_spectrum(float16 weights, float8 basis, cfloat h) {
+    float re = dot(weights.lo.lo, basis.lo) + dot(weights.lo.hi, basis.hi);
+    float im = dot(weights.hi.lo, basis.lo) + dot(weights.hi.hi, basis.hi);
+    return cmul((cfloat)(re, im), h);
 }
 
 inline float wave_number(int index, float dk) { return dk * (float)(index < WC_N / 2 ? index : index - WC_N); }

@@ -52,26 +52,25 @@ inline void inverse_fft_line(__local cfloat* line, __global const cfloat* twiddl
     for (; log_span < WC_LOG2N; log_span += 2) radix4_stage(line, twiddle, lid, 1 << log_span, log_span);
 }
 
-/* planes: (P, N, N) complex, plane p = the pair of fields codes[p]. Global size (WC_WG, N), one row
-   per work-group; h~(k, t) is evolved once per wave vector and reused for every plane. */
+/* planes: (P, N, N) complex, plane p = the pair of fields of weights[p]. Global size (WC_WG, N), one
+   row per work-group; h~(k, t) and the multiplier basis are made once per wave vector for every plane. */
 __kernel __attribute__((reqd_work_group_size(WC_WG, 1, 1)))
 void inverse_fft_rows_evolved(__global const float4* h0, __global const double* omega, const double t,
-                              const float dk, const int planes_count, __constant int2* codes,
+                              const float dk, const int planes_count, __constant float16* weights,
                               __global const cfloat* twiddle, __global cfloat* planes) {
     __local cfloat line[WC_N];
     cfloat height[4 * WC_BPW];
+    float8 basis[4 * WC_BPW];
     int lid = get_local_id(0), iy = get_group_id(1);
     float ky = wave_number(iy, dk);
     for (int q = 0; q < 4 * WC_BPW; ++q) {
-        int i = iy * WC_N + lid + q * WC_WG;
+        int ix = lid + q * WC_WG, i = iy * WC_N + ix;
         height[q] = evolved_height(h0[i], omega[i], t);
+        basis[q] = multiplier_basis(wave_number(ix, dk), ky);
     }
     for (int p = 0; p < planes_count; ++p) {
-        int2 code = codes[p];
-        for (int q = 0; q < 4 * WC_BPW; ++q) {
-            int ix = lid + q * WC_WG;
-            line[ix] = packed_spectrum(code, height[q], wave_number(ix, dk), ky);
-        }
+        float16 w = weights[p];
+        for (int q = 0; q < 4 * WC_BPW; ++q) line[lid + q * WC_WG] = packed_spectrum(w, basis[q], height[q]);
         barrier(CLK_LOCAL_MEM_FENCE);
         inverse_fft_line(line, twiddle, lid);
         __global cfloat* row = planes + ((size_t)p * WC_N + iy) * WC_N;

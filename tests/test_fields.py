@@ -1,6 +1,7 @@
+import numpy as np
 import pytest
 
-from whitecap.fields import FIELDS, Packing, required_fields
+from whitecap.fields import FIELDS, PAIRS, Packing, required_fields, spectral_multiplier
 
 
 @pytest.mark.parametrize(
@@ -22,10 +23,24 @@ def test_only_the_fields_an_output_needs_are_transformed(outputs, normals, chop,
     assert required_fields(frozenset(outputs), normals, chop) == expected
 
 
+@pytest.mark.parametrize("pair", PAIRS)
+def test_plane_weights_give_the_packed_multiplier(pair):
+    """M_A + i M_B from Packing.weights over the kernel's basis equals the float64 multipliers."""
+    kx, ky = np.meshgrid(np.linspace(-3, 3, 7), np.linspace(-2, 4, 7))
+    k = np.hypot(kx, ky)
+    inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0)
+    basis = np.stack([np.ones_like(k), kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k,
+                      -kx * ky * inv_k])
+    w = Packing((pair,)).weights()[0]
+    packed = np.tensordot(w[:8], basis, 1) + 1j * np.tensordot(w[8:], basis, 1)
+    a, b = pair
+    expected = spectral_multiplier(a, kx, ky) + 1j * spectral_multiplier(b, kx, ky)
+    assert np.allclose(packed, expected, atol=1e-6)
+
+
 def test_two_fields_ride_each_complex_plane_in_fixed_pairs():
     packing = Packing.of(("h", "dx", "dy"))
     assert packing.planes == 2
-    assert packing.codes().tolist() == [[0, 1], [2, 3]]
     slots = packing.slots().tolist()
     assert slots[:4] == [0, 1, 2, 3] and set(slots[4:]) == {-1}
     assert Packing.of(("dxx", "dyy", "dxy")).pairs == (("hy", "dxx"), ("dyy", "dxy"))

@@ -1,7 +1,8 @@
 """Which real spectral fields each output needs, and how they pair into complex transforms.
 
 Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md).
-The codes are shared with kernels/evolve.cl (spectral_multiplier).
+Each multiplier is one of eight basis terms of k (kernels/evolve.cl, multiplier_basis), real or
+imaginary; a plane's complex multiplier M_A + i M_B is a weight pair over that basis.
 """
 
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ FIELDS = {
     "dyy": 6,  # -ky^2 / k
     "dxy": 7,  # -kx ky / k  (= d/dy Dx = d/dx Dy)
 }
+IMAGINARY = {1, 2, 3, 4}  # codes whose multiplier is i times a real basis term
 DISPLACEMENT = ("h", "dx", "dy")
 SLOPES = ("hx", "hy")
 STRAIN = ("dxx", "dyy", "dxy")
@@ -64,9 +66,17 @@ class Packing:
     def planes(self) -> int:
         return len(self.pairs)
 
-    def codes(self) -> np.ndarray:
-        """(planes, 2) int32 field codes."""
-        return np.array([[FIELDS[a], FIELDS[b]] for a, b in self.pairs], np.int32).reshape(-1, 2)
+    def weights(self) -> np.ndarray:
+        """(planes, 16) float32: per plane, the real then the imaginary weights of M_A + i M_B over
+        the basis (1, kx/k, ky/k, kx, ky, -kx^2/k, -ky^2/k, -kx ky/k) = the fields' codes."""
+        table = np.zeros((max(self.planes, 1), 2, len(FIELDS)), np.float32)
+        for plane, (a, b) in enumerate(self.pairs):
+            table[plane, int(FIELDS[a] in IMAGINARY), FIELDS[a]] = 1.0  # M_A
+            if FIELDS[b] in IMAGINARY:
+                table[plane, 0, FIELDS[b]] = -1.0  # i (i m) = -m
+            else:
+                table[plane, 1, FIELDS[b]] = 1.0
+        return table.reshape(-1, 2 * len(FIELDS))
 
     def slots(self) -> np.ndarray:
         """(8,) int32: for each field code, 2*plane + (0 real | 1 imag), or -1 when absent."""

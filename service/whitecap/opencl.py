@@ -66,19 +66,19 @@ class OpenCLBackend:
     def _packing(self, fields: tuple[str, ...]) -> tuple[Packing, cl.Buffer, cl.Buffer]:
         if fields not in self._packings:
             packing = Packing.of(fields)
-            codes = packing.codes() if packing.planes else np.full((1, 2), -1, np.int32)
-            self._packings[fields] = (packing, self.runtime.upload(codes), self.runtime.upload(packing.slots()))
+            self._packings[fields] = (packing, self.runtime.upload(packing.weights()),
+                                      self.runtime.upload(packing.slots()))
         return self._packings[fields]
 
     def _transform(self, cascade: int, t: float, outputs: frozenset[str]) -> cl.Buffer:
         """Inverse FFTs of the fields the outputs need into planes_g; returns the slot table."""
-        packing, codes_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
+        packing, weights_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
         if packing.planes:
             c, q, n = self.cascades[cascade], self.runtime.queue, self.size
             local = (self.work_group, 1, 1)
             record = self.runtime.record
             record("fft rows + evolve", self.rows(q, (self.work_group, n), local[:2], c.h0_g, c.omega_g,
-                   np.float64(t), c.dk, np.int32(packing.planes), codes_g, self.twiddle_g, self.planes_g))
+                   np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g, self.planes_g))
             record("fft columns", self.columns(q, (self.work_group, n, packing.planes), local, self.planes_g,
                    self.twiddle_g))
             self.launches += 2
