@@ -1,6 +1,7 @@
 /* Inverse FFT of the packed spectra: one work-group per line, the line held in local memory.
    Pass 1 (rows) evolves h~(k, t) as it loads; pass 2 (columns) finishes in place.
-   Compile-time: WC_N (a power of two), WC_LOG2N, WC_WG work-items, WC_BPW = WC_N / (4 WC_WG). */
+   Compile-time: WC_N (a power of two), WC_LOG2N, WC_WG work-items per line, WC_BPW = WC_N / (4 WC_WG),
+   WC_COLUMNS lines per work-group of the column pass. */
 #include "complex.h"
 
 /* One Stockham stage of radix 2 over spans 1 (odd log2 N only): no twiddles. */
@@ -79,10 +80,13 @@ void inverse_fft_rows_evolved(__global const float4* h0, __global const double* 
     }
 }
 
-__kernel __attribute__((reqd_work_group_size(WC_WG, 1, 1)))
+/* WC_COLUMNS adjacent columns per work-group, the column index fastest (dimension 0), so each load
+   of a row of the batch is contiguous. Global size (WC_COLUMNS * N / WC_COLUMNS, WC_WG, P). */
+__kernel __attribute__((reqd_work_group_size(WC_COLUMNS, WC_WG, 1)))
 void inverse_fft_columns(__global cfloat* planes, __global const cfloat* twiddle) {
-    __local cfloat line[WC_N];
-    int lid = get_local_id(0), ix = get_group_id(1), p = get_group_id(2);
+    __local cfloat lines[WC_COLUMNS][WC_N];
+    int c = get_local_id(0), lid = get_local_id(1), ix = get_global_id(0), p = get_group_id(2);
+    __local cfloat* line = lines[c];
     __global cfloat* column = planes + (size_t)p * WC_N * WC_N + ix;
     for (int iy = lid; iy < WC_N; iy += WC_WG) line[iy] = column[iy * WC_N];
     barrier(CLK_LOCAL_MEM_FENCE);

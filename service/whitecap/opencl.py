@@ -23,6 +23,15 @@ def twiddles(size: int) -> np.ndarray:
     return np.exp(2j * np.pi * np.arange(size) / size).astype(np.complex64)
 
 
+def column_batch(device: cl.Device, size: int, work_group: int) -> int:
+    """Columns per work-group of the column pass: up to 8 (a 64-byte cache line of float2), as many
+    as local memory (half of it) and the work-group size allow."""
+    batch = 8
+    while batch > 1 and (batch * size * 8 > device.local_mem_size // 2 or batch * work_group > device.max_work_group_size):
+        batch //= 2
+    return batch
+
+
 def packed_h0(h0: np.ndarray, h0_minus_conj: np.ndarray) -> np.ndarray:
     # float4 per k: (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k)))
     return np.stack([h0.real, h0.imag, h0_minus_conj.real, h0_minus_conj.imag], axis=-1).astype(np.float32)
@@ -48,7 +57,9 @@ class OpenCLBackend:
         n = self.size = self.settings.size
         wg = min(n // 4, WORK_GROUP)
         self.work_group = wg
-        self.program = rt.program({"WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_WG": wg, "WC_BPW": n // (4 * wg)})
+        self.column_batch = column_batch(info.device, n, wg)
+        self.program = rt.program({"WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_WG": wg, "WC_BPW": n // (4 * wg),
+                                   "WC_COLUMNS": self.column_batch})
         self.rows = self.program.inverse_fft_rows_evolved
         self.columns = self.program.inverse_fft_columns
         self.assemble = self.program.assemble_surface
@@ -79,7 +90,9 @@ class OpenCLBackend:
             record = self.runtime.record
             record("fft rows + evolve", self.rows(q, (self.work_group, n), local[:2], c.h0_g, c.omega_g,
                    np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g, self.planes_g))
-            record("fft columns", self.columns(q, (self.work_group, n, packing.planes), local, self.planes_g,
+            batch = self.column_batch
+            record("fft columns", self.columns(q, (n, self.work_group, packing.planes), (batch, self.work_group, 1),
+                                               self.planes_g,
                    self.twiddle_g))
             self.launches += 2
         return slots_g
