@@ -1,11 +1,11 @@
 """whitecap bench --load: a bounded loopback load on a real `whitecap serve`: WebSocket subscribers for a
-fixed time, concurrent tile fetches, and a health probe on its own thread that must stay under a limit."""
+fixed time, concurrent tile fetches, and a health probe in its own process that must stay under a limit."""
 
 import asyncio
 import itertools
+import multiprocessing
 import statistics
 import tempfile
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,7 +14,8 @@ import httpx
 import numpy as np
 
 from whitecap.bench.references import settings_at
-from whitecap.bench.service import Reception, Service, Window, clock_offset, running_service, subscribe
+from whitecap.bench.service import Reception, Window, clock_offset, running_service, subscribe
+from whitecap.server.process import ServiceProcess
 from whitecap.bench.table import Table, ms
 from whitecap.config import OceanConfig
 from whitecap.settings import OUTPUTS
@@ -45,28 +46,51 @@ def percentile(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else float("nan")
 
 
-@dataclass
-class Probe:
-    """GET /v1/health on its own thread every period, so client-side load does not delay it."""
+def probe_health(url: str, period: float, stop, results) -> None:
+    """GET /v1/health every period until stop is set; sends (latencies s, failures) back. It runs in a
+    process of its own, so that the load's clients (and their GIL) cannot delay it: what it measures
+    is the service."""
+    latencies: list[float] = []
+    failures: list[str] = []
+    with httpx.Client(base_url=url, timeout=5.0) as client:
+        while not stop.is_set():
+            start = time.perf_counter()
+            try:
+                status = client.get("/v1/health").status_code
+                if status != 200:
+                    failures.append(f"health answered {status}")
+            except httpx.HTTPError as error:
+                failures.append(f"health: {type(error).__name__}")
+            latencies.append(time.perf_counter() - start)
+            stop.wait(period)
+    results.send((latencies, failures))
 
-    url: str
-    period: float
-    latencies: list[float] = field(default_factory=list)
-    failures: list[str] = field(default_factory=list)
-    stop: threading.Event = field(default_factory=threading.Event)
 
-    def run(self) -> None:
-        with httpx.Client(base_url=self.url, timeout=5.0) as client:
-            while not self.stop.is_set():
-                start = time.perf_counter()
-                try:
-                    status = client.get("/v1/health").status_code
-                    if status != 200:
-                        self.failures.append(f"health answered {status}")
-                except httpx.HTTPError as error:
-                    self.failures.append(f"health: {type(error).__name__}")
-                self.latencies.append(time.perf_counter() - start)
-                self.stop.wait(self.period)
+class HealthProbe:
+    """probe_health in a spawned process for the duration of a with block."""
+
+    def __init__(self, url: str, period: float) -> None:
+        context = multiprocessing.get_context("spawn")
+        self._stop = context.Event()
+        self._receive, send = context.Pipe(duplex=False)
+        self._process = context.Process(target=probe_health, args=(url, period, self._stop, send),
+                                        name="whitecap-health-probe", daemon=True)
+        self.latencies: list[float] = []
+        self.failures: list[str] = []
+
+    def __enter__(self) -> "HealthProbe":
+        self._process.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        if self._receive.poll(30):
+            self.latencies, self.failures = self._receive.recv()
+        else:
+            self.failures.append("the health probe sent no results")
+        self._process.join(timeout=10)
+        if self._process.is_alive():
+            self._process.kill()
 
 
 @dataclass
@@ -140,13 +164,13 @@ class LoadReport:
         return Table("Service load (loopback)", ("", "measured"), rows)
 
 
-async def _drive(service: Service, settings: LoadSettings) -> tuple[list[Reception], TileStats, dict]:
+async def _drive(service: ServiceProcess, settings: LoadSettings) -> tuple[list[Reception], TileStats, dict]:
     async with httpx.AsyncClient(base_url=service.url, timeout=30.0) as client:
         offset = await clock_offset(client)
         window = Window(settings.subscribers, settings.warmup, settings.seconds)
         receptions = [Reception() for _ in range(settings.subscribers)]
         tiles = TileStats()
-        tasks = [asyncio.create_task(subscribe(service.stream_url, settings.subscription(), offset, window, r))
+        tasks = [asyncio.create_task(subscribe(service.ws_url, settings.subscription(), offset, window, r))
                  for r in receptions]
         tasks += [asyncio.create_task(fetch_tiles(client, window, tiles, i)) for i in range(settings.tile_clients)]
         try:
@@ -164,14 +188,8 @@ def run_load(config: OceanConfig, device: str | None, settings: LoadSettings = L
                                                          config.ocean.normals))
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-load-") as folder:
         with running_service(service_config, Path(folder), device, *settings.service_args()) as service:
-            probe = Probe(service.url, settings.health_period)
-            thread = threading.Thread(target=probe.run, name="health-probe", daemon=True)
-            thread.start()
-            try:
+            with HealthProbe(service.url, settings.health_period) as probe:
                 receptions, tiles, stats = asyncio.run(_drive(service, settings))
-            finally:
-                probe.stop.set()
-                thread.join(timeout=10)
     latencies = [x for r in receptions for x in r.latencies]
     health = probe.latencies
     problems = [e for r in receptions for e in r.errors] + tiles.failures + probe.failures

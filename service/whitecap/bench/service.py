@@ -4,11 +4,6 @@ WebSocket subscribers that measure it (loopback only, bounded in time)."""
 import asyncio
 import json
 import math
-import os
-import signal
-import socket
-import subprocess
-import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -19,15 +14,7 @@ from typing import Any
 import httpx
 
 from whitecap.config import OceanConfig
-
-READY_SECONDS = 120.0
-HOST = "127.0.0.1"
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind((HOST, 0))
-        return s.getsockname()[1]
+from whitecap.server.process import READY_SECONDS, ServiceProcess
 
 
 def toml_text(tables: dict[str, dict[str, Any]]) -> str:
@@ -46,63 +33,15 @@ def toml_text(tables: dict[str, dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-@dataclass
-class Service:
-    process: subprocess.Popen
-    port: int
-    log: Path
-
-    @property
-    def url(self) -> str:
-        return f"http://{HOST}:{self.port}"
-
-    @property
-    def stream_url(self) -> str:
-        return f"ws://{HOST}:{self.port}/v1/stream"
-
-    def log_text(self) -> str:
-        return self.log.read_text(errors="replace") if self.log.exists() else ""
-
-    def wait_ready(self) -> None:
-        """Poll /v1/health until it answers, the process exits, or READY_SECONDS pass."""
-        deadline = time.monotonic() + READY_SECONDS
-        while time.monotonic() < deadline:
-            if self.process.poll() is not None:
-                raise RuntimeError(f"whitecap serve exited with {self.process.returncode}: {self.log_text()[-2000:]}")
-            try:
-                if httpx.get(self.url + "/v1/health", timeout=2.0).status_code == 200:
-                    return
-            except httpx.TransportError:
-                pass
-            time.sleep(0.05)
-        raise RuntimeError(f"whitecap serve not ready in {READY_SECONDS:.0f} s: {self.log_text()[-2000:]}")
-
-    def stop(self) -> int:
-        if self.process.poll() is None:
-            self.process.send_signal(signal.SIGTERM)
-            try:
-                self.process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
-        return self.process.returncode
-
-
 @contextmanager
-def running_service(config: OceanConfig, folder: Path, device: str | None, *args: str) -> Iterator[Service]:
+def running_service(config: OceanConfig, folder: Path, device: str | None, *args: str) -> Iterator[ServiceProcess]:
     """`whitecap serve` with this configuration on a free loopback port, stopped on exit."""
     folder.mkdir(parents=True, exist_ok=True)
     config_path = folder / "ocean.toml"
     config_path.write_text(toml_text(config.as_dict()))
-    port = free_port()
-    command = [sys.executable, "-m", "whitecap.cli", "serve", "--config", str(config_path), "--host", HOST,
-               "--port", str(port), "--log-level", "warning", *(("--device", device) if device else ()), *args]
-    log = folder / "serve.log"
-    with log.open("wb") as out:
-        process = subprocess.Popen(command, stdout=out, stderr=subprocess.STDOUT, env=dict(os.environ))
-    service = Service(process, port, log)
+    service = ServiceProcess.launch(folder, "--config", str(config_path), *(("--device", device) if device else ()),
+                                    *args)
     try:
-        service.wait_ready()
         yield service
     finally:
         service.stop()
