@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from whitecap import Ocean, SeaState
-from whitecap.bench.errors import grid_points, resolution_errors, rms_angle_degrees, rms_relative, same_grid_errors
+from whitecap.bench.errors import resolution_errors, rms_angle_degrees, rms_relative, same_grid_errors
 from whitecap.plan import wave_numbers
 from whitecap.reference import height_spectrum, synthesise
 
@@ -47,16 +47,8 @@ def test_resolution_error_is_the_finer_modes_alone(size):
     assert resolution_errors(truth, frame).height == pytest.approx(expected, rel=1e-9)
 
 
-def test_several_cascades_compare_the_summed_height_at_the_first_grid():
+def test_several_cascades_have_no_resolution_reference():
     coarse = Ocean(SEA, size=32, patch=400.0, cascades=3, backend="reference").frame(3.0, FRAME)
-    truth = Ocean(SEA, size=64, patch=400.0, cascades=3, backend="reference").frame(3.0, ("height",))
-    x, y = grid_points(400.0, 32)
-    errors = resolution_errors(truth, coarse)
-    expected = rms_relative(truth.sample("height", x, y), coarse.sample("height", x, y))
-    assert errors.height == expected and 0.0 < expected < 1.0
-    assert errors.normal_deg is None and errors.jacobian is None
-
-
-def test_grid_points_are_the_tile_samples():
-    x, y = grid_points(100.0, 4)
-    assert x[0].tolist() == [0.0, 25.0, 50.0, 75.0] and y[:, 0].tolist() == [0.0, 25.0, 50.0, 75.0]
+    truth = Ocean(SEA, size=64, patch=400.0, cascades=3, backend="reference").frame(3.0, FRAME)
+    with pytest.raises(ValueError, match="one cascade"):
+        resolution_errors(truth, coarse)

@@ -4,6 +4,7 @@ import pytest
 
 from whitecap import Ocean
 from whitecap.bench.grid import WHITECAP, Case
+from whitecap.bench.oceans import open_ocean
 from whitecap.bench.profile import profile_case, profile_table
 from whitecap.config import load_config
 
@@ -13,7 +14,8 @@ CONFIG = load_config(None)
 @pytest.mark.parametrize("outputs, normals", [("height", None), ("frame", "finite-difference"), ("all", "spectral")])
 def test_profile_counts_launches_and_times_every_stage(device, outputs, normals):
     case = Case(WHITECAP, device, 32, 1, outputs, normals)
-    profile = profile_case(CONFIG, case, t=50.0, frames=4)
+    with open_ocean(CONFIG, device, 32, 1, normals or "spectral", profiling=True) as ocean:
+        profile = profile_case(ocean, case, t=50.0, frames=4)
     assert profile.launches >= 3.0  # evolve+rows, columns, surface at least
     assert {"fft rows + evolve", "fft columns", "surface", "download"} <= set(profile.stages_ms)
     assert all(ms > 0.0 for ms in profile.stages_ms.values())
@@ -25,4 +27,5 @@ def test_without_profiling_no_event_is_kept(device):
     with Ocean(CONFIG.sea, size=32, device=device) as ocean:
         ocean.frame(1.0, ("height", "normal"))
         assert ocean.backend.runtime.events == []
-        assert not ocean.backend.runtime.profiling
+        with pytest.raises(ValueError, match="profiling queue"):
+            profile_case(ocean, Case(WHITECAP, device, 32, 1, "height", None), t=1.0, frames=1)

@@ -33,11 +33,12 @@ def test_every_case_is_timed_and_compared(device):
     assert len(results) == 2 * (10 + 3 + 2)
     for r in results:
         assert r.timing is not None and r.timing.repeats >= 2 and r.note == "", r.case
-        assert r.resolution.height is not None and 0.0 < r.resolution.height < 1.0, r.case
         if r.case.cascades > 1:
-            assert r.resolution.normal_deg is None  # the band split moves with N: summed height only
-        elif r.case.outputs in ("frame", "all"):
-            assert r.resolution.normal_deg is not None and r.resolution.normal_deg > 0.0
+            assert r.resolution.values() == (None, None, None)  # the band split moves with N: no 2N reference
+        else:
+            assert 0.0 < r.resolution.height < 1.0, r.case
+        if r.case.cascades == 1 and r.case.outputs in ("frame", "all"):
+            assert r.resolution.normal_deg > 0.0 and r.resolution.jacobian > 0.0
         if r.case.implementation == WHITECAP:
             assert r.errors.height < 1e-5 and r.launches >= 3 * r.case.cascades, r.case
         if r.case.implementation == REFERENCE:

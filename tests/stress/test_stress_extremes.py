@@ -11,8 +11,6 @@ import pytest
 from whitecap import FoamSettings, Ocean, SeaState
 from whitecap.settings import OUTPUTS
 
-from stress_scale import stress_scale
-
 pytestmark = pytest.mark.stress
 
 TIMES = (0.0, 1e9)
@@ -59,9 +57,7 @@ def test_seas_by_height_and_period(device, spectrum, hs, tp):
         assert_within_bounds(Ocean(sea, size=32, patch=patch, chop=3.0, device=device), t)
 
 
-@pytest.mark.skipif(stress_scale() < 4, reason="N = 4096 takes minutes (its spectrum plan alone); "
-                                              "run with WHITECAP_STRESS_SCALE=4 or more")
-def test_the_largest_grid(device):
+def test_the_largest_grid(device):  # ~40 s on two idle cores, mostly the 4096^2 spectrum plan
     # a short foam history keeps the first frame of 4096^2 to a few transforms
     foam = FoamSettings(warmup=0.2)
     ocean = Ocean(jonswap(60.0, 7.0, None), size=4096, patch=1e5, chop=3.0, foam=foam, device=device)

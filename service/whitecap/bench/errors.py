@@ -8,8 +8,9 @@ The resolution error compares a frame of N x N with the float64 reference of 2N 
 same sea, patch, seed and chop) at the N grid's own sample points x_i = i Lp / N, which are every
 second point of the 2N grid. h0 is keyed to the integer wave vector (m, n), so the 2N spectrum holds
 every mode of the N spectrum plus the finer ones: the difference is what N leaves out (and, for
-finite differences, their slope loss). With several cascades the band split moves with N, so only the
-summed height is compared there (bilinear per tile, at the first cascade's grid points).
+finite differences, their slope loss). With several cascades there is no such reference: the band
+split between cascades moves with N and each cascade draws its own random numbers, so a 2N ocean is
+another realisation of the sea, not a finer sampling of the same one.
 """
 
 import math
@@ -83,18 +84,8 @@ def coarse(fields: dict[str, np.ndarray], stride: int) -> dict[str, np.ndarray]:
 
 
 def resolution_errors(truth: Frame, value: Frame) -> Errors:
-    """Errors of a frame of N against the 2N reference at the N grid's points (see the module doc)."""
-    if len(truth.cascades) == 1 and len(value.cascades) == 1:
-        stride = truth.cascades[0]["height"].shape[0] // value.cascades[0]["height"].shape[0]
-        return field_errors(coarse(truth.cascades[0], stride), value.cascades[0])
-    if "height" not in value.outputs:
-        return Errors()
-    x, y = grid_points(value.patches[0], value.cascades[0]["height"].shape[0])
-    return Errors(rms_relative(truth.sample("height", x, y), value.sample("height", x, y)))
-
-
-def grid_points(patch: float, size: int) -> tuple[np.ndarray, np.ndarray]:
-    """World positions [iy, ix] of an N x N tile's samples."""
-    axis = np.arange(size) * (patch / size)
-    x, y = np.meshgrid(axis, axis)
-    return x, y
+    """Errors of a one-cascade frame of N against the 2N reference at the N grid's points."""
+    if len(truth.cascades) != 1 or len(value.cascades) != 1:
+        raise ValueError("the resolution error is defined for one cascade only (see whitecap.bench.errors)")
+    stride = truth.cascades[0]["height"].shape[0] // value.cascades[0]["height"].shape[0]
+    return field_errors(coarse(truth.cascades[0], stride), value.cascades[0])

@@ -1,10 +1,13 @@
 """whitecap bench --load: a bounded loopback load on a real `whitecap serve`: WebSocket subscribers for a
-fixed time, concurrent tile fetches, and a health probe in its own process that must stay under a limit."""
+fixed time, concurrent tile fetches, and a health probe (whitecap.bench.probe) in its own process that must
+stay under a limit."""
 
 import asyncio
 import itertools
-import multiprocessing
+import json
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import dataclass, field
@@ -15,9 +18,9 @@ import numpy as np
 
 from whitecap.bench.references import settings_at
 from whitecap.bench.service import Reception, Window, clock_offset, running_service, subscribe
-from whitecap.server.process import ServiceProcess
 from whitecap.bench.table import Table, ms
 from whitecap.config import OceanConfig
+from whitecap.server.process import ServiceProcess
 from whitecap.settings import OUTPUTS
 
 
@@ -46,51 +49,29 @@ def percentile(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else float("nan")
 
 
-def probe_health(url: str, period: float, stop, results) -> None:
-    """GET /v1/health every period until stop is set; sends (latencies s, failures) back. It runs in a
-    process of its own, so that the load's clients (and their GIL) cannot delay it: what it measures
-    is the service."""
-    latencies: list[float] = []
-    failures: list[str] = []
-    with httpx.Client(base_url=url, timeout=5.0) as client:
-        while not stop.is_set():
-            start = time.perf_counter()
-            try:
-                status = client.get("/v1/health").status_code
-                if status != 200:
-                    failures.append(f"health answered {status}")
-            except httpx.HTTPError as error:
-                failures.append(f"health: {type(error).__name__}")
-            latencies.append(time.perf_counter() - start)
-            stop.wait(period)
-    results.send((latencies, failures))
-
-
 class HealthProbe:
-    """probe_health in a spawned process for the duration of a with block."""
+    """whitecap.bench.probe in a child process for the duration of a with block."""
 
     def __init__(self, url: str, period: float) -> None:
-        context = multiprocessing.get_context("spawn")
-        self._stop = context.Event()
-        self._receive, send = context.Pipe(duplex=False)
-        self._process = context.Process(target=probe_health, args=(url, period, self._stop, send),
-                                        name="whitecap-health-probe", daemon=True)
+        self._command = [sys.executable, "-m", "whitecap.bench.probe", url, str(period)]
+        self._process: subprocess.Popen | None = None
         self.latencies: list[float] = []
         self.failures: list[str] = []
 
     def __enter__(self) -> "HealthProbe":
-        self._process.start()
+        self._process = subprocess.Popen(self._command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True)
         return self
 
     def __exit__(self, *exc: object) -> None:
-        self._stop.set()
-        if self._receive.poll(30):
-            self.latencies, self.failures = self._receive.recv()
-        else:
-            self.failures.append("the health probe sent no results")
-        self._process.join(timeout=10)
-        if self._process.is_alive():
+        assert self._process is not None
+        try:
+            out, _ = self._process.communicate(timeout=30)  # closing stdin stops the probe
+            found = json.loads(out)
+            self.latencies, self.failures = found["latencies"], found["failures"]
+        except (subprocess.TimeoutExpired, json.JSONDecodeError) as error:
             self._process.kill()
+            self._process.wait()
+            self.failures.append(f"the health probe sent no results ({type(error).__name__})")
 
 
 @dataclass
@@ -151,14 +132,16 @@ class LoadReport:
         s = self.settings
         slowest, mean = self.fps
         rows = (
-            ("subscribers", f"{s.subscribers} × {'+'.join(s.channels)} {s.dtype} lod {s.lod} at {s.rate:g} Hz, N={s.size}"),
+            ("subscribers", f"{s.subscribers} × {'+'.join(s.channels)} {s.dtype} lod {s.lod} at {s.rate:g} Hz, "
+                            f"N={s.size}"),
             ("window", f"{s.seconds:g} s after {s.warmup:g} s of warm-up"),
             ("frames per subscriber", f"{slowest:.1f} fps slowest, {mean:.1f} fps mean"),
             ("frame latency p50 / p99", f"{ms(self.frame_latency_ms[0])} / {ms(self.frame_latency_ms[1])} ms"),
             ("dropped frames (service-side)", str(self.dropped)),
             ("tile fetches", f"{self.tiles} by {s.tile_clients} clients, statuses {self.tile_statuses}"),
             ("tile latency p50 / p99", f"{ms(self.tile_latency_ms[0])} / {ms(self.tile_latency_ms[1])} ms"),
-            ("health p50 / p99 / max", " / ".join(ms(v) for v in self.health_ms) + f" ms (limit {s.health_limit_ms:g})"),
+            ("health p50 / p99 / max",
+             " / ".join(ms(v) for v in self.health_ms) + f" ms (limit {s.health_limit_ms:g})"),
             ("verdict", "; ".join(self.verdicts()) or "ok"),
         )
         return Table("Service load (loopback)", ("", "measured"), rows)

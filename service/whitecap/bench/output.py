@@ -9,7 +9,7 @@ from pathlib import Path
 
 from whitecap.bench.machine import Machine, describe
 from whitecap.bench.plot import plot
-from whitecap.bench.profile import Profile, profile_case, profile_cases, profile_table
+from whitecap.bench.profile import Profile, profile_all, profile_table
 from whitecap.bench.report import results_table
 from whitecap.bench.run import Plan, Result
 from whitecap.bench.table import Table
@@ -31,18 +31,16 @@ class Extras:
     @classmethod
     def collect(cls, plan: Plan, results: list[Result], missing: list[str], profile: bool, throughput: bool,
                 progress: Callable[[str], None]) -> "Extras":
-        profiles = []
-        if profile:
-            for case in profile_cases([r.case for r in results]):
-                progress(f"profile {case.label}")
-                profiles.append(profile_case(plan.config, case, plan.t, PROFILE_FRAMES[plan.quick]))
+        profiles = (profile_all(plan.config, [r.case for r in results], plan.t, PROFILE_FRAMES[plan.quick], progress)
+                    if profile else [])
         rows = measure_throughput(plan, progress) if throughput else ()
         return cls(tuple(missing), tuple(profiles), tuple(rows))
 
 
 def tables(plan: Plan, results: list[Result], extras: Extras) -> list[Table]:
     grid_table = results_table(results)
-    grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + tuple(f"not run: {m}" for m in extras.missing))
+    not_run = tuple(f"not run: {m}" for m in extras.missing)
+    grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + not_run)
     found = [grid_table, targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput))]
     if extras.profiles:
         found.append(profile_table(list(extras.profiles)))
@@ -57,7 +55,7 @@ def write_outputs(folder: Path, plan: Plan, results: list[Result], extras: Extra
     folder.mkdir(parents=True, exist_ok=True)
     found = tables(plan, results, extras)
     header = ["# whitecap bench", "", *(f"- {line}" for line in machine.lines()), f"- sea: {_sea(plan)}", ""]
-    (folder / "bench.md").write_text("\n".join(header) + "\n".join(t.markdown() + "\n" for t in found))
+    (folder / "bench.md").write_text("\n".join([*header, *(t.markdown() for t in found)]))
     (folder / "bench.json").write_text(json.dumps(_json(plan, results, extras, machine), indent=1))
     try:
         plot(results, machine, folder / "bench.png")

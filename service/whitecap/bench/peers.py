@@ -2,9 +2,10 @@
 
 A plain frame (issue 7): evolve h~(k, t) with the phase in the working precision, three inverse FFTs
 (height, Dx, Dy) batched in one call, then central finite-difference normals and Jacobian on the
-displaced grid (whitecap.surface, the float64 reference's own code). The float64 peer is therefore the
-reference's finite-difference frame, bit for bit up to FFT rounding: a check that every peer computes the
-same frame as whitecap.
+displaced grid, written out per component in NumPy (the float64 reference's whitecap.surface says the
+same with np.cross and is 2-3x slower; a baseline should be a fair one). The float64 peer equals the
+reference's finite-difference frame to rounding (tests/bench/test_bench_peers.py), which shows every
+peer computes whitecap's frame.
 """
 
 from collections.abc import Callable
@@ -13,7 +14,6 @@ from typing import Protocol
 
 import numpy as np
 
-from whitecap import surface
 from whitecap.fields import spectral_multiplier
 from whitecap.ocean import Frame
 from whitecap.plan import CascadePlan
@@ -74,6 +74,34 @@ class VkFFTTransform:
         return self._device.get()
 
 
+def central(field: np.ndarray, axis: int, scale: float) -> np.ndarray:
+    """(f[i+1] - f[i-1]) * scale along axis, periodic."""
+    difference = np.roll(field, -1, axis=axis)
+    difference -= np.roll(field, 1, axis=axis)
+    difference *= scale
+    return difference
+
+
+def plain_surface(h: np.ndarray, dx: np.ndarray, dy: np.ndarray, chop: float, spacing: float) -> dict[str, np.ndarray]:
+    """Height, displacement, unit normal and Jacobian of the displaced surface (x + chop Dx, y + chop Dy, h)
+    from central differences over two spacings (MATH.md: n = t_x x t_y, n_z = J)."""
+    scale = h.dtype.type(1.0 / (2.0 * spacing))
+    lam = h.dtype.type(chop)
+    hx, hy = central(h, 1, scale), central(h, 0, scale)
+    xx, xy = central(dx, 1, lam * scale), central(dy, 1, lam * scale)  # d/dx of chop Dx, chop Dy
+    yx, yy = central(dx, 0, lam * scale), central(dy, 0, lam * scale)  # d/dy of chop Dx, chop Dy
+    xx += 1
+    yy += 1
+    jacobian = xx * yy - xy * yx
+    normal = np.empty((*h.shape, 3), h.dtype)
+    normal[..., 0] = xy * hy - hx * yy
+    normal[..., 1] = hx * yx - xx * hy
+    normal[..., 2] = jacobian
+    normal /= np.sqrt(np.einsum("...i,...i->...", normal, normal))[..., None]
+    displacement = np.stack([lam * dx, lam * dy, h], axis=-1)
+    return {"height": h, "displacement": displacement, "normal": normal, "jacobian": jacobian}
+
+
 class PlainFrame:
     """One ocean cascade computed the plain way in one precision (complex64 or complex128)."""
 
@@ -82,16 +110,21 @@ class PlainFrame:
         self.h0 = cascade.h0.astype(dtype)
         self.h0_minus_conj = cascade.h0_minus_conj.astype(dtype)
         self.omega = cascade.omega.astype(self.real)
-        self.multipliers = np.stack([spectral_multiplier(n, cascade.kx, cascade.ky) for n in PLAIN_FIELDS]).astype(dtype)
+        multipliers = [spectral_multiplier(name, cascade.kx, cascade.ky) for name in PLAIN_FIELDS]
+        self.multipliers = np.stack(multipliers).astype(dtype)
         self.chop, self.spacing, self.patch = chop, cascade.spacing, cascade.patch
         self.transform = transform(self.multipliers.shape, dtype)
 
     def __call__(self, t: float) -> Frame:
-        rotor = np.exp(-1j * (self.omega * self.real(t)))
+        phase = self.omega * self.real(t)
+        rotor = np.empty(phase.shape, self.h0.dtype)  # e^{-i phase}: real sin and cos vectorise, complex exp not
+        np.cos(phase, out=rotor.real)
+        np.sin(phase, out=rotor.imag)
+        np.negative(rotor.imag, out=rotor.imag)
         spectrum = self.h0 * rotor + self.h0_minus_conj * np.conj(rotor)
         np.multiply(self.multipliers, spectrum, out=self.transform.input)
-        fields = dict(zip(PLAIN_FIELDS, self.transform().real))
-        out = surface.assemble(fields, PLAIN_OUTPUTS, self.chop, self.spacing, spectral=False)
+        h, dx, dy = self.transform().real
+        out = plain_surface(h, dx, dy, self.chop, self.spacing)
         return Frame(float(t), 0, (out,), (self.patch,), PLAIN_OUTPUTS)
 
 

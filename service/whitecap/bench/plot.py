@@ -1,5 +1,6 @@
-"""The bench's PNG: run time against resolution error, log-log, one marker per configuration and
-the Pareto front (no other configuration is both faster and more accurate), machine in the footer."""
+"""The bench's PNG: run time against resolution error, log-log, one marker per one-cascade configuration
+(several cascades have no 2N reference) and the Pareto front (no other configuration is both faster and
+more accurate), machine in the footer."""
 
 from collections.abc import Callable
 from pathlib import Path
@@ -30,6 +31,22 @@ def _series(case: Case) -> str:
     return f"{case.implementation}{device}{normals}"
 
 
+def _plain_labels(ax) -> None:
+    """Ticks as plain numbers; an axis spanning under two decades also labels 2x and 5x (under one, all)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    plain = FuncFormatter(lambda value, _: f"{value:g}")
+    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
+        axis.set_major_formatter(plain)
+        if hi < 10 * lo:
+            axis.set_minor_formatter(plain)
+        elif hi < 100 * lo:
+            axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+            axis.set_minor_formatter(plain)
+        else:
+            axis.set_minor_formatter(NullFormatter())
+
+
 def plot(results: list[Result], machine: Machine, path: Path) -> Path:
     import matplotlib
 
@@ -37,7 +54,7 @@ def plot(results: list[Result], machine: Machine, path: Path) -> Path:
     import matplotlib.pyplot as plt
 
     figure, axes = plt.subplots(1, len(PANELS), figsize=(16, 7.5), constrained_layout=True)
-    series = sorted({_series(r.case) for r in results if r.timing})
+    series = sorted({_series(r.case) for r in results if r.timing and r.resolution.height is not None})
     colours = {name: plt.get_cmap("tab20")(i % 20) for i, name in enumerate(series)}
     for ax, (title, error_of) in zip(axes, PANELS):
         points = []
@@ -47,8 +64,7 @@ def plot(results: list[Result], machine: Machine, path: Path) -> Path:
                 continue
             x = r.timing.median_ms
             points.append((x, error))
-            ax.scatter(x, error, marker=MARKERS[r.case.outputs], color=colours[_series(r.case)],
-                       s=28 + 8 * r.case.cascades, edgecolors="black" if r.case.cascades > 1 else "none")
+            ax.scatter(x, error, marker=MARKERS[r.case.outputs], color=colours[_series(r.case)], s=32)
             ax.annotate(str(r.case.size), (x, error), fontsize=6, xytext=(3, 2), textcoords="offset points")
         front = pareto_front(points)
         if front:
@@ -56,12 +72,12 @@ def plot(results: list[Result], machine: Machine, path: Path) -> Path:
             ax.step(xs, ys, where="post", color="black", linewidth=1.0, label="Pareto front")
         ax.set(xscale="log", yscale="log", xlabel="median ms per frame", ylabel=title, title=title)
         ax.grid(True, which="both", alpha=0.3)
+        _plain_labels(ax)
     handles = [plt.Line2D([], [], color=colours[n], marker="o", linestyle="", label=n) for n in series]
     handles += [plt.Line2D([], [], color="grey", marker=m, linestyle="", label=o) for o, m in MARKERS.items()]
-    handles += [plt.Line2D([], [], color="grey", marker="o", markeredgecolor="black", linestyle="",
-                           label="3 cascades (edged)"), plt.Line2D([], [], color="black", label="Pareto front")]
-    axes[-1].legend(handles=handles, fontsize=7, loc="upper right")
-    figure.suptitle("whitecap bench: run time against error (numbers by the markers: N)")
+    handles.append(plt.Line2D([], [], color="black", label="Pareto front"))
+    figure.legend(handles=handles, fontsize=7, loc="outside right upper")
+    figure.suptitle("whitecap bench: run time against resolution error, one cascade (numbers by the markers: N)")
     figure.text(0.01, 0.0, "  |  ".join(machine.lines()), fontsize=7, va="bottom", wrap=True)
     figure.get_layout_engine().set(rect=(0, 0.04, 1, 0.96))
     figure.savefig(path, dpi=110, metadata={"Description": "\n".join(machine.lines())})

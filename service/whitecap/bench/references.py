@@ -5,6 +5,7 @@ from whitecap.ocean import Frame, Ocean
 from whitecap.settings import OceanSettings
 
 Key = tuple[int, str, int, tuple[str, ...]]  # size, normals, cascades, outputs
+ERROR_OUTPUTS = ("height", "normal", "jacobian")  # what the error measures read
 
 
 def settings_at(config: OceanConfig, size: int, cascades: int, normals: str) -> OceanSettings:
@@ -32,10 +33,9 @@ class References:
             self._frames[key] = self.ocean(size, normals, cascades).frame(self.t, outputs)
         return self._frames[key]
 
-    def truth(self, size: int, cascades: int) -> Frame:
-        """The resolution reference of N: 2N, spectral normals; only the height with several cascades."""
-        outputs = ("height", "normal", "jacobian") if cascades == 1 else ("height",)
-        return self.frame(2 * size, "spectral", cascades, outputs)
+    def truth(self, size: int) -> Frame:
+        """The resolution reference of a one-cascade N: 2N, spectral normals."""
+        return self.frame(2 * size, "spectral", 1, ERROR_OUTPUTS)
 
     def drop_below(self, size: int) -> None:
         """Forget everything of grids smaller than size (the run goes up in N)."""

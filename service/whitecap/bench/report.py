@@ -5,14 +5,15 @@ from whitecap.bench.run import Result
 from whitecap.bench.table import Table, error_cell, ms
 
 RESULT_HEADERS = (
-    "implementation", "device", "N", "casc", "outputs", "normals", "ms/frame", "min–max", "n", "launches",
+    "implementation", "device", "N", "casc", "outputs", "normals", "ms/frame", "±95%", "min–max", "n", "launches",
     "dh/σ @N", "normal° @N", "max|dJ| @N", "dh/σ @2N", "normal° @2N", "max|dJ| @2N",
 )
 
 
 def result_row(r: Result) -> tuple[str, ...]:
     c, t = r.case, r.timing
-    timing = (ms(t.median_ms), f"{ms(t.min_ms)}–{ms(t.max_ms)}", str(t.repeats)) if t else (r.note, "", "")
+    timing = (ms(t.median_ms), f"{t.spread:.0%}", f"{ms(t.min_ms)}–{ms(t.max_ms)}", str(t.repeats)) if t else (
+        r.note, "", "", "")
     launches = "-" if r.launches is None else f"{r.launches:.1f}"
     return (
         c.implementation, c.device, str(c.size), str(c.cascades), c.outputs,
@@ -23,10 +24,11 @@ def result_row(r: Result) -> tuple[str, ...]:
 
 RESULT_NOTES = (
     "ms/frame: median wall time of Ocean.frame (arrays on the host), warm-up excluded; n timed frames,"
-    " t stepping by 1/60 s.",
+    " t stepping by 1/60 s; ±95%: half the median's distribution-free 95% interval, relative.",
     "@N: against the float64 reference at the same N and normals method (worst cascade).",
-    "@2N: resolution error, against the float64 spectral reference at 2N at the N grid's points;"
-    " several cascades: summed height only.",
+    "@2N: resolution error, against the float64 spectral reference at 2N at the N grid's points (same"
+    " seed: the 2N grid holds the N grid's modes plus finer ones); none for 3 cascades, whose band split"
+    " moves with N.",
     "frame = height, displacement, normal, jacobian; all = frame + foam; peers compute the frame the"
     " plain way with finite-difference normals.",
 )

@@ -1,19 +1,18 @@
 """One bench run: every case of the grid timed and compared with the float64 references."""
 
-import gc
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from whitecap.bench.errors import Errors, resolution_errors, same_grid_errors
 from whitecap.bench.grid import OUTPUT_SETS, REFERENCE, Case, Grid
+from whitecap.bench.oceans import Oceans
 from whitecap.bench.peers import Peer
-from whitecap.bench.references import References, settings_at
+from whitecap.bench.references import ERROR_OUTPUTS, References
 from whitecap.bench.timing import Budget, Timing, measure
 from whitecap.config import OceanConfig
-from whitecap.ocean import Frame, Ocean
+from whitecap.ocean import Frame
 from whitecap.plan import CascadePlan
 
-ERROR_OUTPUTS = ("height", "normal", "jacobian")
 FRAME_RATE = 60.0  # timed frames step t by 1/60 s, as a renderer would
 
 
@@ -23,7 +22,7 @@ class Result:
     timing: Timing | None
     launches: float | None  # OpenCL launches per timed frame (mean, foam steps included)
     errors: Errors  # against the float64 reference at the same N (same normals method)
-    resolution: Errors  # against the float64 spectral reference at 2N
+    resolution: Errors  # against the float64 spectral reference at 2N (one cascade only)
     note: str = ""
 
 
@@ -45,43 +44,15 @@ class Subject:
     launches: Callable[[], int] | None = None
 
 
-class Oceans:
-    """The OpenCL oceans of one (device, N, cascades), shared by its output sets (a spectrum plan of
-    2048^2 takes seconds to build); the previous group's are closed when the next one is asked for."""
-
-    def __init__(self, config: OceanConfig) -> None:
-        self.config = config
-        self._group: tuple[str, int, int] | None = None
-        self._oceans: dict[str, Ocean] = {}
-
-    def get(self, device: str, size: int, cascades: int, normals: str) -> Ocean:
-        if self._group != (device, size, cascades):
-            self.close()
-            self._group = (device, size, cascades)
-        if normals not in self._oceans:
-            settings = settings_at(self.config, size, cascades, normals)
-            self._oceans[normals] = Ocean.from_settings(self.config.sea, settings, device=device)
-        return self._oceans[normals]
-
-    def close(self) -> None:
-        for ocean in self._oceans.values():
-            ocean.close()
-        self._oceans.clear()
-        gc.collect()
-
-
 def run(plan: Plan, progress: Callable[[str], None] = lambda line: None) -> list[Result]:
     references = References(plan.config, plan.t)
-    oceans = Oceans(plan.config)
     results: list[Result] = []
-    try:
+    with Oceans(plan.config) as oceans:
         for size in sorted(plan.grid.sizes):
             references.drop_below(size)
             for case, opener in _cases(plan, references, oceans, size):
                 progress(case.label)
                 results.append(_measure(plan, references, case, opener))
-    finally:
-        oceans.close()
     return results
 
 
@@ -111,22 +82,25 @@ def _open_peer(peer: Peer, cascade: CascadePlan, chop: float) -> Subject:
 
 
 def _measure(plan: Plan, references: References, case: Case, opener: Callable[[], Subject]) -> Result:
+    """One case; a case that fails (a kernel that does not build, a peer library without a working
+    backend) becomes a row that says why, and the run goes on."""
     try:
         subject = opener()
-    except Exception as error:  # e.g. a peer library that installs but cannot run on this device
-        return Result(case, None, None, Errors(), Errors(), f"failed to start: {one_line(error)}")
-    errors, resolution = _errors(references, case, subject.compute(plan.t))
-    counter = subject.launches
-    at_start: list[int] = []
-    timing = measure(lambda i: subject.compute(plan.t + i / FRAME_RATE), plan.budget,
-                     started=(lambda: at_start.append(counter())) if counter else None)
+        errors, resolution = _errors(references, case, subject.compute(plan.t))
+        counter = subject.launches
+        at_start: list[int] = []
+        timing = measure(lambda i: subject.compute(plan.t + i / FRAME_RATE), plan.budget,
+                         started=(lambda: at_start.append(counter())) if counter else None)
+    except Exception as error:
+        return Result(case, None, None, Errors(), Errors(), f"failed: {one_line(error)}")
     per_frame = (counter() - at_start[0]) / timing.repeats if counter else None
     return Result(case, timing, per_frame, errors, resolution)
 
 
 def _errors(references: References, case: Case, frame: Frame) -> tuple[Errors, Errors]:
     reference = references.frame(case.size, case.normals or "spectral", case.cascades, ERROR_OUTPUTS)
-    return same_grid_errors(reference, frame), resolution_errors(references.truth(case.size, case.cascades), frame)
+    resolution = resolution_errors(references.truth(case.size), frame) if case.cascades == 1 else Errors()
+    return same_grid_errors(reference, frame), resolution
 
 
 def one_line(error: BaseException) -> str:

@@ -81,7 +81,8 @@ def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = B
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
     if long <= short:
-        return Throughput(what, device, None, f"too noisy: {3 * frames} frames took {long:.2f} s, {frames} {short:.2f} s")
+        return Throughput(what, device, None,
+                          f"too noisy: {3 * frames} frames took {long:.2f} s, {frames} took {short:.2f} s")
     fps = 2 * frames / (long - short)
     return Throughput(what, device, fps, f"{1e3 / fps:.1f} ms/frame marginal; {3 * frames} frames in {long:.2f} s "
                                          f"end to end ({3 * frames / long:.1f} fps)")

@@ -44,12 +44,14 @@ class Timing:
         return max(self.samples) * 1e3
 
     @property
-    def interval_ms(self) -> tuple[float, float]:
-        return tuple(s * 1e3 for s in median_interval(self.samples))  # type: ignore[return-value]
+    def spread(self) -> float:
+        """Half the median's 95 % interval, relative to the median."""
+        lo, hi = median_interval(self.samples)
+        return (hi - lo) / 2.0 / statistics.median(self.samples)
 
     @property
     def stable(self) -> bool:
-        return is_stable(self.samples, FULL.tolerance)
+        return self.spread <= FULL.tolerance
 
 
 def median_interval(samples: tuple[float, ...] | list[float]) -> tuple[float, float]:
@@ -63,9 +65,7 @@ def median_interval(samples: tuple[float, ...] | list[float]) -> tuple[float, fl
 
 
 def is_stable(samples: tuple[float, ...] | list[float], tolerance: float) -> bool:
-    lo, hi = median_interval(samples)
-    median = statistics.median(samples)
-    return median > 0.0 and (hi - lo) / 2.0 <= tolerance * median
+    return Timing(tuple(samples)).spread <= tolerance
 
 
 def measure(call: Callable[[int], object], budget: Budget, started: Callable[[], object] | None = None) -> Timing:

@@ -4,7 +4,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from whitecap.bench.grid import NORMALS, OUTPUT_SETS, SIZES, Grid, quick_grid
+from whitecap.bench.grid import NORMALS, OUTPUT_SETS, REFERENCE, SIZES, WHITECAP, Grid, quick_grid
 from whitecap.bench.load import LoadSettings
 from whitecap.config import OceanConfig, add_config_options, config_from_args
 from whitecap.runtime import choose_device, list_devices
@@ -25,8 +25,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     bench.add_argument("--no-peers", action="store_true", help="do not run the NumPy/pyFFTW/pyvkfft peers")
     bench.add_argument("--time", type=float, default=100.0, help="t of the compared frame, s (default 100)")
     bench.add_argument("--profile", action="store_true", help="also launches per frame and device time per stage")
-    bench.add_argument("--throughput", action=argparse.BooleanOptionalAction, default=None,
-                       help="bake and service frames/s (default: on, off with --quick)")
+    bench.add_argument("--throughput", action=argparse.BooleanOptionalAction, default=True,
+                       help="bake and service frames/s (default: on)")
     bench.add_argument("--out", type=Path, default=Path("bench-results"),
                        help="folder for bench.md, bench.json and bench.png (default ./bench-results)")
     load = parser.add_argument_group("load (instead of the grid: a loopback load on `whitecap serve`)")
@@ -90,13 +90,20 @@ def run(args: argparse.Namespace) -> int:
     grid = grid_from_args(args, tuple(d.index for d in chosen))
     peers, missing = available_peers(chosen) if grid.peers else ([], [])
     plan = Plan(config, grid, tuple(peers), QUICK if args.quick else FULL, args.time, args.quick)
-    results = run_bench(plan, progress=lambda line: print(f"bench: {line}", file=sys.stderr, flush=True))
-    throughput = args.throughput if args.throughput is not None else not args.quick
-    extras = Extras.collect(plan, results, missing, profile=args.profile, throughput=throughput,
-                            progress=lambda line: print(f"bench: {line}", file=sys.stderr, flush=True))
+    results = run_bench(plan, progress=_progress)
+    extras = Extras.collect(plan, results, missing, profile=args.profile, throughput=args.throughput,
+                            progress=_progress)
     text = write_outputs(args.out, plan, results, extras, chosen)
     print(text)
-    return 0
+    failed = [r for r in results if r.timing is None and r.case.implementation in (WHITECAP, REFERENCE)]
+    if failed:
+        print(f"whitecap: bench: {len(failed)} whitecap case(s) failed, e.g. {failed[0].case.label}: {failed[0].note}",
+              file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _progress(line: str) -> None:
+    print(f"bench: {line}", file=sys.stderr, flush=True)
 
 
 def run_load_command(args: argparse.Namespace, config: OceanConfig, device: str) -> int:

@@ -1,0 +1,52 @@
+"""`whitecap bench` as a user runs it: --quick end to end in under a minute, and bad input refused in one line."""
+
+import json
+import subprocess
+import sys
+import time
+
+import pytest
+
+from whitecap import cli
+
+QUICK_LIMIT_S = 60.0
+
+
+def test_quick_run_finishes_in_under_a_minute_and_writes_its_files(tmp_path):
+    start = time.monotonic()
+    command = [sys.executable, "-m", "whitecap.cli", "bench", "--quick", "--profile", "--out", str(tmp_path)]
+    done = subprocess.run(command, capture_output=True, text=True, timeout=3 * QUICK_LIMIT_S)
+    seconds = time.monotonic() - start
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert seconds < QUICK_LIMIT_S
+    for title in ("Run time against error", "Issue 7 targets", "Profile: launches and device time per stage",
+                  "Throughput (frames/s)"):
+        assert title in done.stdout
+    data = json.loads((tmp_path / "bench.json").read_text())
+    results = data["results"]
+    assert [(t["fps"] or 0) > 0 for t in data["throughput"]] == [True] * 3, data["throughput"]  # bake, 1 and 8 subscribers
+    sizes = {r["case"]["size"] for r in results}
+    assert sizes == {256, 512}
+    implementations = {r["case"]["implementation"] for r in results}
+    assert {"whitecap", "numpy float64", "numpy complex64"} <= implementations
+    assert all(r["timing"]["repeats"] >= 5 for r in results if r["timing"])
+    assert (tmp_path / "bench.md").read_text().startswith("# whitecap bench")
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--sizes", "100"], "sizes"),
+    (["--sizes", "4096"], "sizes"),
+    (["--size", "8"], "size"),
+    (["--load", "--load-subscribers", "0"], "load"),
+    (["--wind-speed", "80"], "sea.wind_speed"),
+])
+def test_bad_input_is_one_line_naming_the_field(capsys, tmp_path, argv, field):
+    assert cli.main(["bench", "--out", str(tmp_path), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("whitecap: error: ") and field in err
+
+
+def test_an_unknown_output_set_is_refused_by_the_parser(capsys):
+    with pytest.raises(SystemExit) as exit_:
+        cli.main(["bench", "--outputs", "height,colour"])
+    assert exit_.value.code == 2 and "output sets are height,height+displacement,frame,all" in capsys.readouterr().err
