@@ -8,8 +8,6 @@ inline cfloat cmul(cfloat a, cfloat b) { return (cfloat)(a.x * b.x - a.y * b.y, 
 
 inline cfloat cmul_i(cfloat a) { return (cfloat)(-a.y, a.x); }
 
-inline cfloat cscale(cfloat a, float s) { return a * s; }
-
 /* e^{i phi} for |phi| <= pi (a phase already reduced in double): folded into |r| <= pi/2 by
    sin(pi - phi) = sin(phi), cos(pi - phi) = -cos(phi), then Taylor polynomials to r^13 and r^14
    (truncation < 7e-10). Plain arithmetic, so it vectorises where a library sincos does not. */

@@ -7,14 +7,13 @@ import numpy as np
 import pyopencl as cl
 from pyopencl import cltypes
 
-from whitecap.fields import Packing, required_fields
+from whitecap.fields import PAIRS, Packing, required_fields
 from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan
 from whitecap.runtime import Runtime, choose_device
 
 OUTPUT_BITS = {"height": 1, "displacement": 2, "normal": 4, "jacobian": 8, "foam": 16}
 CHANNELS = {"height": 1, "displacement": 3, "normal": 3, "jacobian": 1, "foam": 1}
-MAX_PLANES = 4
 WORK_GROUP = 256
 
 
@@ -66,7 +65,7 @@ class OpenCLBackend:
         self.accumulate = self.program.accumulate_foam
         self.twiddle_g = rt.upload(twiddles(n))
         self.cascades = [_Cascade(rt, c, n) for c in plan.cascades]
-        self.planes_g = rt.zeros(MAX_PLANES * n * n * 8)
+        self.planes_g = rt.zeros(len(PAIRS) * n * n * 8)
         self.outputs_g = {name: rt.zeros(4 * k * n * n) for name, k in CHANNELS.items()}
         self._packings: dict[tuple[str, ...], tuple[Packing, cl.Buffer, cl.Buffer]] = {}
         self.decay = np.float32(FoamClock(self.settings.foam).decay_per_step)
@@ -86,14 +85,11 @@ class OpenCLBackend:
         packing, weights_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
         if packing.planes:
             c, q, n = self.cascades[cascade], self.runtime.queue, self.size
-            local = (self.work_group, 1, 1)
-            record = self.runtime.record
-            record("fft rows + evolve", self.rows(q, (self.work_group, n), local[:2], c.h0_g, c.omega_g,
-                   np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g, self.planes_g))
-            batch = self.column_batch
-            record("fft columns", self.columns(q, (n, self.work_group, packing.planes), (batch, self.work_group, 1),
-                                               self.planes_g,
-                   self.twiddle_g))
+            wg, record = self.work_group, self.runtime.record
+            record("fft rows + evolve", self.rows(q, (wg, n), (wg, 1), c.h0_g, c.omega_g, np.float64(t), c.dk,
+                                                  np.int32(packing.planes), weights_g, self.twiddle_g, self.planes_g))
+            record("fft columns", self.columns(q, (n, wg, packing.planes), (self.column_batch, wg, 1),
+                                               self.planes_g, self.twiddle_g))
             self.launches += 2
         return slots_g
 
