@@ -1,27 +1,86 @@
 #ifndef WHITECAP_COMPLEX_H
 #define WHITECAP_COMPLEX_H
 
-/* Complex numbers as float2: .x real, .y imaginary. */
+/* Stored complex numbers: float2, .x real, .y imaginary. */
 typedef float2 cfloat;
 
 inline cfloat cmul(cfloat a, cfloat b) { return (cfloat)(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x); }
 
 inline cfloat cmul_i(cfloat a) { return (cfloat)(-a.y, a.x); }
 
-/* e^{i phi} for |phi| <= pi (a phase already reduced in double): folded into |r| <= pi/2 by
-   sin(pi - phi) = sin(phi), cos(pi - phi) = -cos(phi), then Taylor polynomials to r^13 and r^14
-   (truncation < 7e-10). Plain arithmetic, so it vectorises where a library sincos does not. */
-inline cfloat cexp_i(float phi) {
-    int fold = fabs(phi) > 1.5707963267948966f;
-    float r = fold ? (copysign(3.1415927410125732f, phi) - phi) - copysign(8.742278e-8f, phi) : phi;
-    float r2 = r * r;
-    float s = r * (1.0f + r2 * (-1.6666667e-1f + r2 * (8.3333333e-3f + r2 * (-1.9841270e-4f + r2 * (2.7557319e-6f
-              + r2 * (-2.5052108e-8f + r2 * 1.6059044e-10f))))));
-    float c = 1.0f + r2 * (-0.5f + r2 * (4.1666667e-2f + r2 * (-1.3888889e-3f + r2 * (2.4801587e-5f
-              + r2 * (-2.7557319e-7f + r2 * (2.0876757e-9f + r2 * -1.1470746e-11f))))));
-    return (cfloat)(fold ? -c : c, s);
+/* Complex numbers over WC_LANES vector lanes (one line or wave vector per lane; WC_LANES 1: scalar),
+   real and imaginary parts apart, so that every operation is a plain vector operation. */
+#if WC_LANES == 16
+typedef float16 real;
+typedef double16 dreal;
+#define vload_real vload16
+#define vstore_real vstore16
+#define vload_dreal vload16
+#define convert_real convert_float16
+#elif WC_LANES == 8
+typedef float8 real;
+typedef double8 dreal;
+#define vload_real vload8
+#define vstore_real vstore8
+#define vload_dreal vload8
+#define convert_real convert_float8
+#else
+typedef float real;
+typedef double dreal;
+#define vload_real(offset, p) ((p)[offset])
+#define vload_dreal(offset, p) ((p)[offset])
+#define vstore_real(v, offset, p) ((p)[offset] = (v))
+#define convert_real convert_float
+#endif
+
+typedef struct {
+    real re, im;
+} cvec;
+
+inline cvec cvec_of(real re, real im) {
+    cvec z = {re, im};
+    return z;
 }
 
-inline cfloat cconj(cfloat a) { return (cfloat)(a.x, -a.y); }
+inline cvec cvec_add(cvec a, cvec b) { return cvec_of(a.re + b.re, a.im + b.im); }
+
+inline cvec cvec_sub(cvec a, cvec b) { return cvec_of(a.re - b.re, a.im - b.im); }
+
+inline cvec cvec_mul(cvec a, cvec b) { return cvec_of(a.re * b.re - a.im * b.im, a.re * b.im + a.im * b.re); }
+
+/* Every lane times one stored complex number (a twiddle). */
+inline cvec cvec_scale(cvec a, cfloat w) { return cvec_of(a.re * w.x - a.im * w.y, a.re * w.y + a.im * w.x); }
+
+inline cvec cvec_mul_i(cvec a) { return cvec_of(-a.im, a.re); }
+
+inline cvec cvec_conj(cvec a) { return cvec_of(a.re, -a.im); }
+
+/* e^{i phi} for |phi| <= pi (a phase already reduced in double): folded into |r| <= pi/2 by
+   sin(pi - phi) = sin(phi), cos(pi - phi) = -cos(phi), then Taylor polynomials to r^13 and r^14
+   (truncation < 7e-10). Plain arithmetic and selects, so it vectorises where a library sincos does not. */
+inline cvec cvec_exp_i(real phi) {
+    real r = fabs(phi) > 1.5707963267948966f ? (copysign(3.1415927410125732f, phi) - phi) - copysign(8.742278e-8f, phi)
+                                             : phi;
+    real r2 = r * r;
+    real s = r * (1.0f + r2 * (-1.6666667e-1f + r2 * (8.3333333e-3f + r2 * (-1.9841270e-4f + r2 * (2.7557319e-6f
+             + r2 * (-2.5052108e-8f + r2 * 1.6059044e-10f))))));
+    real c = 1.0f + r2 * (-0.5f + r2 * (4.1666667e-2f + r2 * (-1.3888889e-3f + r2 * (2.4801587e-5f
+             + r2 * (-2.7557319e-7f + r2 * (2.0876757e-9f + r2 * -1.1470746e-11f))))));
+    return cvec_of(fabs(phi) > 1.5707963267948966f ? -c : c, s);
+}
+
+/* WC_LANES consecutive stored complex numbers as one cvec. */
+#if WC_LANES > 1
+inline cvec load_lanes(__global const cfloat* from) {
+    __global const float* f = (__global const float*)from;
+#if WC_LANES == 16
+    float16 a = vload16(0, f), b = vload16(1, f);
+    return cvec_of((float16)(a.even, b.even), (float16)(a.odd, b.odd));
+#else
+    float16 a = vload16(0, f);
+    return cvec_of(a.even, a.odd);
+#endif
+}
+#endif
 
 #endif

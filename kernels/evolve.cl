@@ -1,33 +1,46 @@
-/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md). */
+/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md),
+   over WC_LANES adjacent wave vectors at once (complex.h). */
 #include "complex.h"
 
-/* The phase is reduced in double (a float w t loses 3 % RMS height by t = 1e6 s), by the same
-   three rounded operations as whitecap.reference.reduced_phase, so both give the same bits. */
+/* The phase is reduced in double (a float w t loses 3 % RMS height by t = 1e6 s) to the same bits as
+   whitecap.reference.reduced_phase: x - rint(x / 2 pi) 2 pi. rint is spelt as the 1.5 2^52 rounding
+   (exact below 2^52, where every larger double is an integer already), since a library rint does
+   not vectorise. */
 #pragma OPENCL FP_CONTRACT OFF
-inline double reduced_phase(double omega, double t) {
-    double x = omega * t;
-    return x - rint(x * 0.15915494309189535) * 6.283185307179586;
+inline dreal reduced_phase(dreal omega, double t) {
+    dreal x = omega * t;
+    dreal turns = x * 0.15915494309189535;
+    dreal rounded = fabs(turns) < 0x1p52 ? (turns + 0x1.8p52) - 0x1.8p52 : turns;
+    return x - rounded * 6.283185307179586;
 }
+#pragma OPENCL FP_CONTRACT ON
 
-/* h0 packed per wave vector as float4: (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))). */
-inline cfloat evolved_height(float4 h0, double omega, double t) {
-    cfloat rotor = cexp_i((float)reduced_phase(omega, t));
-    return cmul((cfloat)(h0.x, h0.y), cconj(rotor)) + cmul((cfloat)(h0.z, h0.w), rotor);
+/* h~(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{i w t}; h0m = conj(h0(-k)). */
+inline cvec evolved_height(cvec h0, cvec h0m, dreal omega, double t) {
+    cvec rotor = cvec_exp_i(convert_real(reduced_phase(omega, t)));
+    return cvec_add(cvec_mul(h0, cvec_conj(rotor)), cvec_mul(h0m, rotor));
 }
 
 /* Every field's spectral multiplier (whitecap/fields.py) is one of these terms, or i times one. */
-inline float8 multiplier_basis(float kx, float ky) {
-    float k2 = kx * kx + ky * ky;
-    float inv_k = k2 > 0.0f ? rsqrt(k2) : 0.0f;
-    return (float8)(1.0f, kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k, -kx * ky * inv_k);
+typedef struct {
+    real term[8];
+} multiplier_basis;
+
+inline multiplier_basis multiplier_basis_at(real kx, real ky) {
+    real k2 = kx * kx + ky * ky;
+    real inv_k = k2 > 0.0f ? rsqrt(k2) : 0.0f;
+    multiplier_basis b = {{1.0f, kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k, -kx * ky * inv_k}};
+    return b;
 }
 
 /* Two real fields in one complex spectrum, A + iB = (M_A + i M_B) h; weights: (re over the basis,
    im over the basis), built by Packing.weights. Branch-free so that it vectorises. */
-inline cfloat packed_spectrum(float16 weights, float8 basis, cfloat h) {
-    float re = dot(weights.lo.lo, basis.lo) + dot(weights.lo.hi, basis.hi);
-    float im = dot(weights.hi.lo, basis.lo) + dot(weights.hi.hi, basis.hi);
-    return cmul((cfloat)(re, im), h);
+inline cvec packed_spectrum(float16 weights, multiplier_basis b, cvec h) {
+    real re = weights.s0 * b.term[0] + weights.s1 * b.term[1] + weights.s2 * b.term[2] + weights.s3 * b.term[3]
+              + weights.s4 * b.term[4] + weights.s5 * b.term[5] + weights.s6 * b.term[6] + weights.s7 * b.term[7];
+    real im = weights.s8 * b.term[0] + weights.s9 * b.term[1] + weights.sa * b.term[2] + weights.sb * b.term[3]
+              + weights.sc * b.term[4] + weights.sd * b.term[5] + weights.se * b.term[6] + weights.sf * b.term[7];
+    return cvec_mul(cvec_of(re, im), h);
 }
 
 inline float wave_number(int index, float dk) { return dk * (float)(index < WC_N / 2 ? index : index - WC_N); }

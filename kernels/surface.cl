@@ -1,4 +1,4 @@
-/* The requested outputs of one cascade from its transformed fields. Global size (N, N).
+/* The requested outputs of one cascade from its transformed fields. Global size (N / WC_LANES, N).
    Layouts: height, jacobian, foam (N, N); displacement (N, N, 3) = (chop Dx, chop Dy, h); normal (N, N, 3). */
 #include "complex.h"
 
@@ -8,10 +8,17 @@
 #define WC_JACOBIAN 8
 #define WC_FOAM 16
 
-inline void store3(__global float* out, int i, float3 v) {
-    out[3 * i] = v.x;
-    out[3 * i + 1] = v.y;
-    out[3 * i + 2] = v.z;
+/* out[3 (i + l) + c] = component c of lane l. */
+inline void store3(__global float* out, int i, vec3 v) {
+#if WC_LANES == 1
+    vstore3((float3)(v.x, v.y, v.z), i, out);
+#else
+    float x[WC_LANES], y[WC_LANES], z[WC_LANES];
+    vstore_real(v.x, 0, x);
+    vstore_real(v.y, 0, y);
+    vstore_real(v.z, 0, z);
+    for (int l = 0; l < WC_LANES; ++l) vstore3((float3)(x[l], y[l], z[l]), i + l, out);
+#endif
 }
 
 /* mix = (a_t, w0, w1): foam = a_t (w0 F0 + w1 F1) + (1 - a_t) s(J(t)). */
@@ -20,18 +27,18 @@ __kernel void assemble_surface(__global const cfloat* planes, __constant int* sl
                                const float4 mix, __global const float* history0, __global const float* history1,
                                __global float* height, __global float* displacement, __global float* normal,
                                __global float* jacobian, __global float* foam) {
-    int ix = get_global_id(0), iy = get_global_id(1), i = iy * WC_N + ix;
-    float h = field_at(planes, slots, 0, i);
-    if (outputs & WC_HEIGHT) height[i] = h;
+    int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), i = iy * WC_N + x;
+    real h = field_at(planes, slots, 0, iy, x);
+    if (outputs & WC_HEIGHT) vstore_real(h, 0, height + i);
     if (outputs & WC_DISPLACEMENT)
-        store3(displacement, i, (float3)(chop * field_at(planes, slots, 1, i), chop * field_at(planes, slots, 2, i), h));
+        store3(displacement, i, vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h));
     if (!(outputs & (WC_NORMAL | WC_JACOBIAN | WC_FOAM))) return;
-    tangents t = surface_tangents(planes, slots, ix, iy, chop, spacing, spectral);
-    if (outputs & WC_NORMAL) store3(normal, i, normalize(cross(t.tx, t.ty)));
-    float j = jacobian_of(t);
-    if (outputs & WC_JACOBIAN) jacobian[i] = j;
+    tangents t = surface_tangents(planes, slots, iy, x, chop, spacing, spectral);
+    if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t));
+    real j = jacobian_of(t);
+    if (outputs & WC_JACOBIAN) vstore_real(j, 0, jacobian + i);
     if (outputs & WC_FOAM) {
-        float history = mix.y * history0[i] + mix.z * history1[i];
-        foam[i] = mix.x * history + (1.0f - mix.x) * foam_source(j, range);
+        real history = mix.y * vload_real(0, history0 + i) + mix.z * vload_real(0, history1 + i);
+        vstore_real(mix.x * history + (1.0f - mix.x) * foam_source(j, range), 0, foam + i);
     }
 }

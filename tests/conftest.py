@@ -1,4 +1,5 @@
-"""Every kernel test runs on every usable OpenCL device (restrict with WHITECAP_TEST_DEVICES=0:0,1:0)."""
+"""Every kernel test runs on every usable OpenCL device (restrict with WHITECAP_TEST_DEVICES=0:0,1:0), with
+each FFT strategy the device can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy)."""
 
 import os
 
@@ -22,8 +23,19 @@ def opencl_devices() -> list:
 DEVICES = opencl_devices()
 
 
-@pytest.fixture(params=[d.index for d in DEVICES] or [None], ids=[f"{d.index}-{d.kind}" for d in DEVICES] or ["no-device"])
-def device(request: pytest.FixtureRequest) -> str:
+def strategies(info) -> tuple[str, ...]:
+    return ("lanes", "groups") if info.kind == "cpu" else ("groups",)
+
+
+DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in strategies(d)]
+
+
+@pytest.fixture(params=DEVICE_STRATEGIES or [None],
+                ids=[f"{d}-{s}" for d, s in DEVICE_STRATEGIES] or ["no-device"])
+def device(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """A device index, with WHITECAP_FFT set to one of its strategies."""
     if request.param is None:
         pytest.fail("no OpenCL device with fp64 found: install pocl-binary-distribution")
-    return request.param
+    index, strategy = request.param
+    monkeypatch.setenv("WHITECAP_FFT", strategy)
+    return index

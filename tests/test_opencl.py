@@ -1,10 +1,14 @@
 """Each kernel stage against the float64 reference, on every OpenCL device (tolerances from issue 2)."""
 
+import os
+
 import numpy as np
 import pytest
 
 from helpers import rms_angle_degrees, rms_relative
 from whitecap.ocean import Ocean
+from whitecap.opencl import LANES, fft_strategy, packed_h0
+from whitecap.runtime import choose_device
 from whitecap.sea import SeaState
 from whitecap.settings import OUTPUTS
 
@@ -101,3 +105,35 @@ def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
     cl.frame(1.0, ("height",))
     assert cl.backend.launches - before == 3
     assert cl.backend._packing(("h",))[0].planes == 1
+
+
+def test_the_strategy_follows_the_device_and_the_environment(device, monkeypatch):
+    info, _ = choose_device(device)
+    chosen = os.environ["WHITECAP_FFT"]
+    assert fft_strategy(info) == chosen
+    monkeypatch.delenv("WHITECAP_FFT")
+    assert fft_strategy(info) == ("lanes" if info.kind == "cpu" else "groups")
+    assert fft_strategy(info, "groups") == "groups"
+    monkeypatch.setenv("WHITECAP_FFT", "radix-3")
+    with pytest.raises(ValueError, match="WHITECAP_FFT must be one of groups, lanes"):
+        fft_strategy(info)
+
+
+def test_a_returned_frame_is_not_overwritten_by_the_next(device):
+    _, cl = pair(device, SEAS["jonswap"])
+    first = cl.frame(1.0, OUTPUTS)
+    kept = {name: first.cascades[0][name].copy() for name in first.outputs}
+    cl.frame(9.0, OUTPUTS)
+    for name, values in kept.items():
+        assert np.array_equal(first.cascades[0][name], values), name
+
+
+def test_the_lanes_layout_of_h0_holds_each_component_in_runs_of_lanes():
+    rng = np.random.default_rng(3)
+    h0 = rng.standard_normal((16, 16)) + 1j * rng.standard_normal((16, 16))
+    minus = rng.standard_normal((16, 16)) + 1j * rng.standard_normal((16, 16))
+    flat = packed_h0(h0, minus, LANES).reshape(-1)
+    y, x = 5, 11
+    start = (y * 16 + x - x % LANES) * 4 + x % LANES
+    components = flat[start:start + 4 * LANES:LANES]
+    assert np.array_equal(components, np.float32([h0[y, x].real, h0[y, x].imag, minus[y, x].real, minus[y, x].imag]))

@@ -1,7 +1,7 @@
 import pytest
 
-from whitecap.runtime import (KERNEL_SOURCES, KernelBuildError, NoDeviceError, Runtime, cache_dir, choose_device,
-                              kernel_dir)
+from whitecap.runtime import (KERNEL_SOURCES, PROGRAM_SOURCES, KernelBuildError, NoDeviceError, Runtime, cache_dir,
+                              choose_device, kernel_dir)
 
 
 def test_kernels_ship_with_the_package_and_include_one_complex_header():
@@ -29,7 +29,7 @@ def test_a_failed_build_carries_its_log_options_and_files(device, monkeypatch, t
     monkeypatch.setenv("WHITECAP_CACHE_DIR", str(tmp_path))
     runtime = Runtime(choose_device(device)[0])
     with pytest.raises(KernelBuildError) as error:
-        runtime.program({"WC_N": 64})  # WC_WG and friends missing
+        runtime.program(PROGRAM_SOURCES["groups"], {"WC_N": 64})  # WC_WG and friends missing
     assert "WC_WG" in error.value.log or "WC_LOG2N" in error.value.log
     assert "-DWC_N=64" in error.value.options
-    assert "fft.cl" in str(error.value)
+    assert "fft_groups.cl" in str(error.value)

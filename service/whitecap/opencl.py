@@ -1,7 +1,13 @@
 """The OpenCL engine: per cascade-frame, one launch per FFT pass (evolve fused into the first)
-and one for every requested output together."""
+and one for every requested output together.
+
+Two FFT strategies, chosen per device (fft_strategy): "groups" (fft_groups.cl), a work-group per line
+in local memory, for GPUs; "lanes" (fft_lanes.cl), one work-item per WC_LANES lines with a line in
+each vector lane, for CPUs, where PoCL runs a work-group's items one after another and vectorises
+explicit vector types far better than work-item loops."""
 
 import math
+import os
 
 import numpy as np
 import pyopencl as cl
@@ -10,11 +16,21 @@ from pyopencl import cltypes
 from whitecap.fields import PAIRS, Packing, required_fields
 from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan
-from whitecap.runtime import Runtime, choose_device
+from whitecap.runtime import PROGRAM_SOURCES, DeviceInfo, Runtime, choose_device
 
 OUTPUT_BITS = {"height": 1, "displacement": 2, "normal": 4, "jacobian": 8, "foam": 16}
 CHANNELS = {"height": 1, "displacement": 3, "normal": 3, "jacobian": 1, "foam": 1}
 WORK_GROUP = 256
+LANES = 8  # lines per work-item of the lanes strategy: float8, a 32-byte AVX register
+STRATEGIES = ("groups", "lanes")
+
+
+def fft_strategy(device: DeviceInfo, requested: str | None = None) -> str:
+    """requested (or WHITECAP_FFT), else lanes on a CPU and groups elsewhere."""
+    choice = requested or os.environ.get("WHITECAP_FFT") or ("lanes" if device.kind == "cpu" else "groups")
+    if choice not in STRATEGIES:
+        raise ValueError(f"WHITECAP_FFT must be one of {', '.join(STRATEGIES)}, got {choice!r}")
+    return choice
 
 
 def twiddles(size: int) -> np.ndarray:
@@ -31,14 +47,19 @@ def column_batch(device: cl.Device, size: int, work_group: int) -> int:
     return batch
 
 
-def packed_h0(h0: np.ndarray, h0_minus_conj: np.ndarray) -> np.ndarray:
-    # float4 per k: (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k)))
-    return np.stack([h0.real, h0.imag, h0_minus_conj.real, h0_minus_conj.imag], axis=-1).astype(np.float32)
+def packed_h0(h0: np.ndarray, h0_minus_conj: np.ndarray, lanes: int = 1) -> np.ndarray:
+    """(re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))) per k, as float4 (lanes 1), or per
+    group of `lanes` adjacent k as four runs of `lanes` floats (the lanes strategy's vector loads)."""
+    packed = np.stack([h0.real, h0.imag, h0_minus_conj.real, h0_minus_conj.imag], axis=-1).astype(np.float32)
+    if lanes == 1:
+        return packed
+    n = h0.shape[0]
+    return np.ascontiguousarray(packed.reshape(n, n // lanes, lanes, 4).transpose(0, 1, 3, 2))
 
 
 class _Cascade:
-    def __init__(self, runtime: Runtime, plan, size: int) -> None:
-        self.h0_g = runtime.upload(packed_h0(plan.h0, plan.h0_minus_conj))
+    def __init__(self, runtime: Runtime, plan, size: int, lanes: int) -> None:
+        self.h0_g = runtime.upload(packed_h0(plan.h0, plan.h0_minus_conj, lanes))
         self.omega_g = runtime.upload(plan.omega.astype(np.float64))
         self.dk = np.float32(2.0 * math.pi / plan.patch)
         self.spacing = np.float32(plan.spacing)
@@ -49,22 +70,30 @@ class OpenCLBackend:
     name = "opencl"
     dtype = np.float32
 
-    def __init__(self, plan: OceanPlan, device: str | None = None, profiling: bool = False) -> None:
+    def __init__(self, plan: OceanPlan, device: str | None = None, profiling: bool = False,
+                 strategy: str | None = None) -> None:
         info, self.device_reason = choose_device(device)
+        self.strategy = fft_strategy(info, strategy)
         self.runtime = rt = Runtime(info, profiling)
         self.plan, self.settings = plan, plan.settings
         n = self.size = self.settings.size
         wg = min(n // 4, WORK_GROUP)
         self.work_group = wg
         self.column_batch = column_batch(info.device, n, wg)
-        self.program = rt.program({"WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_WG": wg, "WC_BPW": n // (4 * wg),
-                                   "WC_COLUMNS": self.column_batch})
-        self.rows = self.program.inverse_fft_rows_evolved
-        self.columns = self.program.inverse_fft_columns
+        lanes = self.lanes = LANES if self.strategy == "lanes" else 1
+        self.program = rt.program(PROGRAM_SOURCES[self.strategy], {
+            "WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_LANES": lanes, "WC_WG": wg, "WC_BPW": n // (4 * wg),
+            "WC_COLUMNS": self.column_batch})
+        if self.strategy == "lanes":
+            self.first_pass, self.second_pass = (self.program.inverse_fft_columns_evolved_lanes,
+                                                 self.program.inverse_fft_rows_lanes)
+            self.transposed_g = rt.zeros(len(PAIRS) * n * n * 8)
+        else:
+            self.first_pass, self.second_pass = self.program.inverse_fft_rows_evolved, self.program.inverse_fft_columns
         self.assemble = self.program.assemble_surface
         self.accumulate = self.program.accumulate_foam
         self.twiddle_g = rt.upload(twiddles(n))
-        self.cascades = [_Cascade(rt, c, n) for c in plan.cascades]
+        self.cascades = [_Cascade(rt, c, n, lanes) for c in plan.cascades]
         self.planes_g = rt.zeros(len(PAIRS) * n * n * 8)
         self.outputs_g = {name: rt.zeros(4 * k * n * n) for name, k in CHANNELS.items()}
         self._packings: dict[tuple[str, ...], tuple[Packing, cl.Buffer, cl.Buffer]] = {}
@@ -84,12 +113,18 @@ class OpenCLBackend:
         """Inverse FFTs of the fields the outputs need into planes_g; returns the slot table."""
         packing, weights_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
         if packing.planes:
-            c, q, n = self.cascades[cascade], self.runtime.queue, self.size
-            wg, record = self.work_group, self.runtime.record
-            record("fft rows + evolve", self.rows(q, (wg, n), (wg, 1), c.h0_g, c.omega_g, np.float64(t), c.dk,
-                                                  np.int32(packing.planes), weights_g, self.twiddle_g, self.planes_g))
-            record("fft columns", self.columns(q, (n, wg, packing.planes), (self.column_batch, wg, 1),
-                                               self.planes_g, self.twiddle_g))
+            c, q, n, record = self.cascades[cascade], self.runtime.queue, self.size, self.runtime.record
+            evolve_args = (c.h0_g, c.omega_g, np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g)
+            if self.strategy == "lanes":
+                groups = (n // LANES,)
+                record("fft pass 1 + evolve", self.first_pass(q, groups, (1,), *evolve_args, self.transposed_g))
+                record("fft pass 2", self.second_pass(q, (*groups, packing.planes), (1, 1), self.transposed_g,
+                                                      self.twiddle_g, self.planes_g))
+            else:
+                wg = self.work_group
+                record("fft pass 1 + evolve", self.first_pass(q, (wg, n), (wg, 1), *evolve_args, self.planes_g))
+                record("fft pass 2", self.second_pass(q, (n, wg, packing.planes), (self.column_batch, wg, 1),
+                                                      self.planes_g, self.twiddle_g))
             self.launches += 2
         return slots_g
 
@@ -103,17 +138,26 @@ class OpenCLBackend:
         bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
         mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
         history = self.cascades[cascade].history_g
-        out = self.outputs_g
-        self.runtime.record("surface", self.assemble(
-            q, (n, n), None, self.planes_g, slots_g, *self._surface_args(cascade), np.int32(bits), self.foam_range,
-            mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"], out["foam"],
-        ))
-        self.launches += 1
-        result = {}
+        rt, out = self.runtime, dict(self.outputs_g)
+        result, mapped = {}, []
         for name in outputs:
             shape = (n, n) if CHANNELS[name] == 1 else (n, n, CHANNELS[name])
-            result[name] = np.empty(shape, np.float32)
-            self.runtime.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
+            if rt.shares_host_memory:
+                result[name], out[name] = rt.host_output(shape)
+                mapped.append(name)
+            else:
+                result[name] = np.empty(shape, np.float32)
+        rt.record("surface", self.assemble(
+            q, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade), np.int32(bits),
+            self.foam_range, mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"],
+            out["foam"],
+        ))
+        self.launches += 1
+        for name in outputs:
+            if name in mapped:
+                rt.record("download", rt.mapped_for_reading(out[name], result[name]))
+            else:
+                rt.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
         q.finish()
         return result
 
@@ -121,7 +165,8 @@ class OpenCLBackend:
         n = self.size
         slots_g = self._transform(cascade, t, frozenset({"jacobian"}))
         self.runtime.record("foam step", self.accumulate(
-            self.runtime.queue, (n, n), None, self.planes_g, slots_g, *self._surface_args(cascade), self.foam_range,
+            self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
+            self.foam_range,
             self.decay, cltypes.make_int2(*modes), *self.cascades[cascade].history_g,
         ))
         self.launches += 1

@@ -1,5 +1,6 @@
 """The OpenCL host runtime: device choice, context and queue, program builds and their cache."""
 
+import math
 import os
 from dataclasses import dataclass
 from functools import cached_property
@@ -9,7 +10,10 @@ from pathlib import Path
 import numpy as np
 import pyopencl as cl
 
-KERNEL_SOURCES = ("evolve.cl", "fft.cl", "normals.cl", "foam.cl", "surface.cl")
+_STAGES = ("normals.cl", "foam.cl", "surface.cl")
+# The sources of each FFT strategy's program (whitecap.opencl.fft_strategy).
+PROGRAM_SOURCES = {"groups": ("evolve.cl", "fft_groups.cl", *_STAGES), "lanes": ("evolve.cl", "fft_lanes.cl", *_STAGES)}
+KERNEL_SOURCES = tuple(dict.fromkeys(name for sources in PROGRAM_SOURCES.values() for name in sources))
 
 
 class NoDeviceError(RuntimeError):
@@ -119,26 +123,49 @@ class Runtime:
             self.events.append((stage, event))
         return event
 
-    def program(self, defines: dict[str, int]) -> cl.Program:
-        key = tuple(sorted(defines.items()))
+    def program(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
+        key = (sources, tuple(sorted(defines.items())))
         if key not in self._programs:
-            self._programs[key] = self._build(defines)
+            self._programs[key] = self._build(sources, defines)
         return self._programs[key]
 
-    def _build(self, defines: dict[str, int]) -> cl.Program:
+    def _build(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
         folder = kernel_dir()
-        source = "\n".join((folder / name).read_text() for name in KERNEL_SOURCES)
+        source = "\n".join((folder / name).read_text() for name in sources)
         options = [f"-I{folder}", *(f"-D{k}={v}" for k, v in sorted(defines.items()))]
         cache = cache_dir()
         cache.mkdir(parents=True, exist_ok=True)
         try:
             return cl.Program(self.context, source).build(options=options, cache_dir=str(cache))
         except cl.RuntimeError as error:
-            raise KernelBuildError(KERNEL_SOURCES, options, str(error)) from None
+            raise KernelBuildError(sources, options, str(error)) from None
 
     def upload(self, array: np.ndarray) -> cl.Buffer:
         flags = cl.mem_flags.READ_ONLY | cl.mem_flags.COPY_HOST_PTR
         return cl.Buffer(self.context, flags, hostbuf=np.ascontiguousarray(array))
+
+    @cached_property
+    def shares_host_memory(self) -> bool:
+        """Whether kernels can write straight into host arrays (a CPU device: no copy back)."""
+        return bool(self.info.device.host_unified_memory)
+
+    def host_output(self, shape: tuple[int, ...]) -> tuple[np.ndarray, cl.Buffer]:
+        """A new float32 host array, aligned for the device, and a buffer over its memory for a kernel
+        to write; read it after mapped_for_reading."""
+        align = max(self.info.device.mem_base_addr_align // 8, 64)
+        nbytes = 4 * math.prod(shape)
+        raw = np.empty(nbytes + align, np.uint8)
+        start = -raw.ctypes.data % align
+        array = raw[start:start + nbytes].view(np.float32).reshape(shape)
+        flags = cl.mem_flags.WRITE_ONLY | cl.mem_flags.USE_HOST_PTR
+        return array, cl.Buffer(self.context, flags, hostbuf=array)
+
+    def mapped_for_reading(self, buffer: cl.Buffer, array: np.ndarray) -> cl.Event:
+        """Makes a host_output buffer's writes visible in its array (zero-copy where the driver allows)."""
+        mapped, event = cl.enqueue_map_buffer(self.queue, buffer, cl.map_flags.READ, 0, array.shape, array.dtype,
+                                              is_blocking=False)
+        mapped.base.release(self.queue)
+        return event
 
     def zeros(self, nbytes: int) -> cl.Buffer:
         buffer = cl.Buffer(self.context, cl.mem_flags.READ_WRITE, max(nbytes, 4))

@@ -17,8 +17,9 @@ def test_profile_counts_launches_and_times_every_stage(device, outputs, normals)
     with open_ocean(CONFIG, device, 32, 1, normals or "spectral", profiling=True) as ocean:
         profile = profile_case(ocean, case, t=50.0, frames=4)
     assert profile.launches >= 3.0  # evolve+rows, columns, surface at least
-    assert {"fft rows + evolve", "fft columns", "surface", "download"} <= set(profile.stages_ms)
-    assert all(ms > 0.0 for ms in profile.stages_ms.values())
+    assert {"fft pass 1 + evolve", "fft pass 2", "surface", "download"} <= set(profile.stages_ms)
+    assert all(profile.stages_ms[stage] > 0.0 for stage in ("fft pass 1 + evolve", "fft pass 2", "surface"))
+    assert profile.stages_ms["download"] >= 0.0  # a map of host memory on a CPU can take no time
     assert 0.0 < profile.device_ms <= profile.wall_ms * 1.05 + 0.05  # an in-order queue, finished in frame()
     assert "launches/frame" in profile_table([profile]).terminal()
 

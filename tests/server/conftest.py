@@ -1,6 +1,7 @@
 """Real services for the server tests: `whitecap serve` in a subprocess on a free loopback port, ready
 once /v1/health answers; the clients come from clients/python on the repo path."""
 
+import os
 import sys
 from pathlib import Path
 
@@ -15,11 +16,12 @@ from service_process import SEA, ServiceProcess  # noqa: E402
 
 @pytest.fixture(scope="session")
 def service_pool(tmp_path_factory: pytest.TempPathFactory):
-    """Long-lived services shared by read-only tests, one per (device, arguments)."""
+    """Long-lived services shared by read-only tests, one per (device, FFT strategy, arguments): the
+    child inherits WHITECAP_FFT, which the device fixture sets."""
     started: dict[tuple, ServiceProcess] = {}
 
     def get(device: str, *args: str) -> ServiceProcess:
-        key = (device, args)
+        key = (device, os.environ.get("WHITECAP_FFT"), args)
         if key not in started:
             started[key] = ServiceProcess.start(tmp_path_factory.mktemp("service"), device, *args)
         return started[key]

@@ -1,4 +1,4 @@
-/* Inverse FFT of the packed spectra: one work-group per line, the line held in local memory.
+/* Inverse FFT of the packed spectra for GPUs: one work-group per line, the line held in local memory.
    Pass 1 (rows) evolves h~(k, t) as it loads; pass 2 (columns) finishes in place.
    Compile-time: WC_N (a power of two), WC_LOG2N, WC_WG work-items per line, WC_BPW = WC_N / (4 WC_WG),
    WC_COLUMNS lines per work-group of the column pass. */
@@ -60,18 +60,22 @@ void inverse_fft_rows_evolved(__global const float4* h0, __global const double* 
                               const float dk, const int planes_count, __constant float16* weights,
                               __global const cfloat* twiddle, __global cfloat* planes) {
     __local cfloat line[WC_N];
-    cfloat height[4 * WC_BPW];
-    float8 basis[4 * WC_BPW];
+    cvec height[4 * WC_BPW];
+    multiplier_basis basis[4 * WC_BPW];
     int lid = get_local_id(0), iy = get_group_id(1);
     float ky = wave_number(iy, dk);
     for (int q = 0; q < 4 * WC_BPW; ++q) {
         int ix = lid + q * WC_WG, i = iy * WC_N + ix;
-        height[q] = evolved_height(h0[i], omega[i], t);
-        basis[q] = multiplier_basis(wave_number(ix, dk), ky);
+        float4 h = h0[i];
+        height[q] = evolved_height(cvec_of(h.x, h.y), cvec_of(h.z, h.w), omega[i], t);
+        basis[q] = multiplier_basis_at(wave_number(ix, dk), ky);
     }
     for (int p = 0; p < planes_count; ++p) {
         float16 w = weights[p];
-        for (int q = 0; q < 4 * WC_BPW; ++q) line[lid + q * WC_WG] = packed_spectrum(w, basis[q], height[q]);
+        for (int q = 0; q < 4 * WC_BPW; ++q) {
+            cvec v = packed_spectrum(w, basis[q], height[q]);
+            line[lid + q * WC_WG] = (cfloat)(v.re, v.im);
+        }
         barrier(CLK_LOCAL_MEM_FENCE);
         inverse_fft_line(line, twiddle, lid);
         __global cfloat* row = planes + ((size_t)p * WC_N + iy) * WC_N;

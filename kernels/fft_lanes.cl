@@ -1,0 +1,92 @@
+/* Inverse FFT of the packed spectra for CPUs: WC_LANES adjacent lines per work-item, one per vector
+   lane, so every butterfly is a plain vector operation over lines and every load a whole cache line.
+   Pass 1 evolves h~(k, t) and transforms along ky; pass 2 along kx. Each pass reads its lines
+   contiguously across lanes and writes them transposed, so the result is in natural (y, x) order.
+   Compile-time: WC_N (a power of two, >= WC_LANES), WC_LOG2N, WC_LANES (8 or 16). */
+#include "complex.h"
+
+inline int bit_reversed(int i) {
+    int r = 0;
+    for (int b = 0; b < WC_LOG2N; ++b, i >>= 1) r = (r << 1) | (i & 1);
+    return r;
+}
+
+/* Unnormalised inverse DFT in place of lines loaded in bit-reversed order: radix-2 decimation in
+   time, two stages at a time (spans s and 2s) from span 1, or 2 after a first radix-2 stage when
+   log2 N is odd. twiddle[j] = e^{2 pi i j / N}. */
+inline void inverse_fft_lanes(__local cvec* x, __global const cfloat* twiddle) {
+    int span = 1;
+    if (WC_LOG2N & 1) {
+        for (int b = 0; b < WC_N; b += 2) {
+            cvec a0 = x[b], a1 = x[b + 1];
+            x[b] = cvec_add(a0, a1);
+            x[b + 1] = cvec_sub(a0, a1);
+        }
+        span = 2;
+    }
+    for (; span < WC_N; span *= 4) {
+        int stride1 = WC_N / (2 * span), stride2 = WC_N / (4 * span);
+        for (int block = 0; block < WC_N; block += 4 * span)
+            for (int k = 0; k < span; ++k) {
+                cfloat w1 = twiddle[k * stride1], w2 = twiddle[k * stride2]; /* e^{i pi k / s}, e^{i pi k / 2s} */
+                __local cvec* p = x + block + k;
+                cvec a1 = cvec_scale(p[span], w1), a3 = cvec_scale(p[3 * span], w1);
+                cvec y0 = cvec_add(p[0], a1), y1 = cvec_sub(p[0], a1);
+                cvec y2 = cvec_scale(cvec_add(p[2 * span], a3), w2), y3 = cvec_mul_i(cvec_scale(cvec_sub(p[2 * span], a3), w2));
+                p[0] = cvec_add(y0, y2);
+                p[span] = cvec_add(y1, y3);
+                p[2 * span] = cvec_sub(y0, y2);
+                p[3 * span] = cvec_sub(y1, y3);
+            }
+    }
+}
+
+/* out[(first + l) N + j] = lane l of x[j]. */
+inline void store_transposed(__local const cvec* x, __global cfloat* out, int first) {
+    float re[WC_LANES], im[WC_LANES];
+    for (int j = 0; j < WC_N; ++j) {
+        vstore_real(x[j].re, 0, re);
+        vstore_real(x[j].im, 0, im);
+        for (int l = 0; l < WC_LANES; ++l) out[(size_t)(first + l) * WC_N + j] = (cfloat)(re[l], im[l]);
+    }
+}
+
+/* Global size N / WC_LANES: lanes are the columns x0 + l. h0 is packed per lane group,
+   h0[((ky N + x0) 4 + c) WC_LANES + l] for c = (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k)));
+   transposed: (P, N, N) with plane p's column x at row x (x-major). */
+__kernel __attribute__((reqd_work_group_size(1, 1, 1)))
+void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const double* omega, const double t,
+                                       const float dk, const int planes_count, __constant float16* weights,
+                                       __global const cfloat* twiddle, __global cfloat* transposed) {
+    __local cvec height[WC_N], line[WC_N];
+    int x0 = get_global_id(0) * WC_LANES;
+    float lane[WC_LANES];
+    for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
+    real kx = vload_real(0, lane);
+    for (int iy = 0; iy < WC_N; ++iy) {
+        __global const float* h = h0 + ((size_t)iy * WC_N + x0) * 4;
+        height[iy] = evolved_height(cvec_of(vload_real(0, h), vload_real(1, h)),
+                                    cvec_of(vload_real(2, h), vload_real(3, h)),
+                                    vload_dreal(0, omega + (size_t)iy * WC_N + x0), t);
+    }
+    for (int p = 0; p < planes_count; ++p) {
+        float16 w = weights[p];
+        for (int iy = 0; iy < WC_N; ++iy)
+            line[bit_reversed(iy)] = packed_spectrum(w, multiplier_basis_at(kx, wave_number(iy, dk)), height[iy]);
+        inverse_fft_lanes(line, twiddle);
+        store_transposed(line, transposed + (size_t)p * WC_N * WC_N, x0);
+    }
+}
+
+/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, read from the column pass's transposed
+   planes and written to planes in natural order. */
+__kernel __attribute__((reqd_work_group_size(1, 1, 1)))
+void inverse_fft_rows_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
+                            __global cfloat* planes) {
+    __local cvec line[WC_N];
+    int y0 = get_global_id(0) * WC_LANES;
+    size_t plane = (size_t)get_global_id(1) * WC_N * WC_N;
+    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(transposed + plane + (size_t)kx * WC_N + y0);
+    inverse_fft_lanes(line, twiddle);
+    store_transposed(line, planes + plane, y0);
+}
