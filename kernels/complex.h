@@ -15,6 +15,7 @@ typedef float16 real;
 typedef double16 dreal;
 #define vload_real vload16
 #define vstore_real vstore16
+#define vstore_half_real vstore_half16_rte
 #define vload_dreal vload16
 #define convert_real convert_float16
 #elif WC_LANES == 8
@@ -22,6 +23,7 @@ typedef float8 real;
 typedef double8 dreal;
 #define vload_real vload8
 #define vstore_real vstore8
+#define vstore_half_real vstore_half8_rte
 #define vload_dreal vload8
 #define convert_real convert_float8
 #else
@@ -30,6 +32,7 @@ typedef double dreal;
 #define vload_real(offset, p) ((p)[offset])
 #define vload_dreal(offset, p) ((p)[offset])
 #define vstore_real(v, offset, p) ((p)[offset] = (v))
+#define vstore_half_real vstore_half_rte
 #define convert_real convert_float
 #endif
 

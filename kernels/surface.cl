@@ -1,5 +1,6 @@
 /* The requested outputs of one cascade from its transformed fields. Global size (N / WC_LANES, N).
-   Layouts: height, jacobian, foam (N, N); displacement (N, N, 3) = (chop Dx, chop Dy, h); normal (N, N, 3). */
+   Layouts: height, jacobian, foam (N, N); displacement (N, N, 3) = (chop Dx, chop Dy, h); normal (N, N, 3).
+   Outputs are float32, or float16 rounded to nearest even (numpy's astype) when as_half. */
 #include "complex.h"
 
 #define WC_HEIGHT 1
@@ -8,37 +9,53 @@
 #define WC_JACOBIAN 8
 #define WC_FOAM 16
 
+/* out[i + l] = lane l. */
+inline void store1(__global float* out, int i, real v, int as_half) {
+    if (as_half)
+        vstore_half_real(v, 0, (__global half*)out + i);
+    else
+        vstore_real(v, 0, out + i);
+}
+
+inline void store_float3(__global float* out, int i, float3 v, int as_half) {
+    if (as_half)
+        vstore_half3_rte(v, i, (__global half*)out);
+    else
+        vstore3(v, i, out);
+}
+
 /* out[3 (i + l) + c] = component c of lane l. */
-inline void store3(__global float* out, int i, vec3 v) {
+inline void store3(__global float* out, int i, vec3 v, int as_half) {
 #if WC_LANES == 1
-    vstore3((float3)(v.x, v.y, v.z), i, out);
+    store_float3(out, i, (float3)(v.x, v.y, v.z), as_half);
 #else
     float x[WC_LANES], y[WC_LANES], z[WC_LANES];
     vstore_real(v.x, 0, x);
     vstore_real(v.y, 0, y);
     vstore_real(v.z, 0, z);
-    for (int l = 0; l < WC_LANES; ++l) vstore3((float3)(x[l], y[l], z[l]), i + l, out);
+    for (int l = 0; l < WC_LANES; ++l) store_float3(out, i + l, (float3)(x[l], y[l], z[l]), as_half);
 #endif
 }
 
 /* mix = (a_t, w0, w1): foam = a_t (w0 F0 + w1 F1) + (1 - a_t) s(J(t)). */
 __kernel void assemble_surface(__global const cfloat* planes, __constant int* slots, const float chop,
-                               const float spacing, const int spectral, const int outputs, const float2 range,
+                               const float spacing, const int spectral, const int outputs, const int as_half, const float2 range,
                                const float4 mix, __global const float* history0, __global const float* history1,
                                __global float* height, __global float* displacement, __global float* normal,
                                __global float* jacobian, __global float* foam) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), i = iy * WC_N + x;
     real h = field_at(planes, slots, 0, iy, x);
-    if (outputs & WC_HEIGHT) vstore_real(h, 0, height + i);
+    if (outputs & WC_HEIGHT) store1(height, i, h, as_half);
     if (outputs & WC_DISPLACEMENT)
-        store3(displacement, i, vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h));
+        store3(displacement, i, vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h),
+               as_half);
     if (!(outputs & (WC_NORMAL | WC_JACOBIAN | WC_FOAM))) return;
     tangents t = surface_tangents(planes, slots, iy, x, chop, spacing, spectral);
-    if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t));
+    if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t), as_half);
     real j = jacobian_of(t);
-    if (outputs & WC_JACOBIAN) vstore_real(j, 0, jacobian + i);
+    if (outputs & WC_JACOBIAN) store1(jacobian, i, j, as_half);
     if (outputs & WC_FOAM) {
         real history = mix.y * vload_real(0, history0 + i) + mix.z * vload_real(0, history1 + i);
-        vstore_real(mix.x * history + (1.0f - mix.x) * foam_source(j, range), 0, foam + i);
+        store1(foam, i, mix.x * history + (1.0f - mix.x) * foam_source(j, range), as_half);
     }
 }

@@ -137,3 +137,14 @@ def test_the_lanes_layout_of_h0_holds_each_component_in_runs_of_lanes():
     start = (y * 16 + x - x % LANES) * 4 + x % LANES
     components = flat[start:start + 4 * LANES:LANES]
     assert np.array_equal(components, np.float32([h0[y, x].real, h0[y, x].imag, minus[y, x].real, minus[y, x].imag]))
+
+
+@pytest.mark.parametrize("normals", ["spectral", "finite-difference"])
+def test_half_outputs_are_the_float_outputs_rounded_to_nearest_even(device, normals):
+    _, cl = pair(device, SEAS["jonswap"], normals=normals)
+    full = cl.frame(4.0, OUTPUTS)
+    halves = cl.frame(4.0, OUTPUTS, half=True)
+    for name in OUTPUTS:
+        got = halves.cascades[0][name]
+        assert got.dtype == np.float16, name
+        assert np.array_equal(got, full.cascades[0][name].astype(np.float16)), name

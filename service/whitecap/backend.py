@@ -11,8 +11,10 @@ class Backend(Protocol):
     name: str
     dtype: type
 
-    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None) -> dict[str, np.ndarray]:
-        """The requested outputs of one cascade at time t (foam blended from the accumulators by mix)."""
+    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
+                half: bool = False) -> dict[str, np.ndarray]:
+        """The requested outputs of one cascade at time t (foam blended from the accumulators by mix),
+        in the backend's dtype, or float16 when half."""
         ...
 
     def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:

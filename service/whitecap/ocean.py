@@ -92,8 +92,10 @@ class Ocean:
 
     def frame(
         self, t: float, outputs: tuple[str, ...] | str = ("height",), cascades: tuple[int, ...] | None = None,
-        index: int | None = None,
+        index: int | None = None, half: bool = False,
     ) -> Frame:
+        """The outputs of the chosen cascades at t; half: as float16 (rounded to nearest even), made by the
+        engine, which is quicker than converting afterwards."""
         wanted = parse_outputs(outputs)
         chosen = tuple(range(len(self.plan.cascades))) if cascades is None else tuple(cascades)
         if not np.isfinite(t):
@@ -103,7 +105,7 @@ class Ocean:
         results = []
         for c in chosen:
             mix = self._advance_foam(c, t) if "foam" in wanted else None
-            results.append(self.backend.compute(c, float(t), wanted, mix))
+            results.append(self.backend.compute(c, float(t), wanted, mix, half))
         self._frames += 1
         frame_index = self._frames - 1 if index is None else index
         return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted, chosen)

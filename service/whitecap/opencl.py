@@ -132,7 +132,8 @@ class OpenCLBackend:
         c = self.cascades[cascade]
         return (np.float32(self.settings.chop), c.spacing, np.int32(self.settings.normals == "spectral"))
 
-    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None) -> dict[str, np.ndarray]:
+    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
+                half: bool = False) -> dict[str, np.ndarray]:
         n, q = self.size, self.runtime.queue
         slots_g = self._transform(cascade, t, outputs)
         bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
@@ -142,14 +143,15 @@ class OpenCLBackend:
         result, mapped = {}, []
         for name in outputs:
             shape = (n, n) if CHANNELS[name] == 1 else (n, n, CHANNELS[name])
+            dtype = np.float16 if half else np.float32
             if rt.shares_host_memory:
-                result[name], out[name] = rt.host_output(shape)
+                result[name], out[name] = rt.host_output(shape, dtype)
                 mapped.append(name)
             else:
-                result[name] = np.empty(shape, np.float32)
+                result[name] = np.empty(shape, dtype)
         rt.record("surface", self.assemble(
             q, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade), np.int32(bits),
-            self.foam_range, mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"],
+            np.int32(half), self.foam_range, mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"],
             out["foam"],
         ))
         self.launches += 1

@@ -51,12 +51,14 @@ class ReferenceBackend:
         names = required_fields(outputs, s.normals, s.chop)
         return self.fields(cascade, t, names) or {"h": np.zeros((s.size, s.size))}
 
-    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None) -> dict[str, np.ndarray]:
+    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
+                half: bool = False) -> dict[str, np.ndarray]:
         s = self.settings
         f = self._fields_for(cascade, t, outputs)
         foam = (mix, *self.foam[cascade], s.foam.threshold, s.foam.saturation) if mix else None
         spacing = self.plan.cascades[cascade].spacing
-        return surface.assemble(f, outputs, s.chop, spacing, s.normals == "spectral", foam)
+        result = surface.assemble(f, outputs, s.chop, spacing, s.normals == "spectral", foam)
+        return {name: values.astype(np.float16) for name, values in result.items()} if half else result
 
     def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
         s = self.settings

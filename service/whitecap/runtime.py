@@ -149,14 +149,14 @@ class Runtime:
         """Whether kernels can write straight into host arrays (a CPU device: no copy back)."""
         return bool(self.info.device.host_unified_memory)
 
-    def host_output(self, shape: tuple[int, ...]) -> tuple[np.ndarray, cl.Buffer]:
-        """A new float32 host array, aligned for the device, and a buffer over its memory for a kernel
-        to write; read it after mapped_for_reading."""
+    def host_output(self, shape: tuple[int, ...], dtype: type) -> tuple[np.ndarray, cl.Buffer]:
+        """A new host array, aligned for the device, and a buffer over its memory for a kernel to
+        write; read it after mapped_for_reading."""
         align = max(self.info.device.mem_base_addr_align // 8, 64)
-        nbytes = 4 * math.prod(shape)
+        nbytes = np.dtype(dtype).itemsize * math.prod(shape)
         raw = np.empty(nbytes + align, np.uint8)
         start = -raw.ctypes.data % align
-        array = raw[start:start + nbytes].view(np.float32).reshape(shape)
+        array = raw[start:start + nbytes].view(dtype).reshape(shape)
         flags = cl.mem_flags.WRITE_ONLY | cl.mem_flags.USE_HOST_PTR
         return array, cl.Buffer(self.context, flags, hostbuf=array)
 

@@ -1,6 +1,7 @@
 """EXR bytes of an Image through the official OpenEXR bindings, and the way back."""
 
 import io
+import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +26,10 @@ DTYPES = {"half": np.float16, "float": np.float32}
 
 
 def encode(image: Image, precision: str, compression: str) -> bytes:
-    """The file's bytes: the same image, precision and compression always give the same bytes."""
+    """The file's bytes: the same image, precision and compression always give the same bytes (OpenEXR
+    compresses a file's chunks on its thread pool, which changes the speed, never the bytes)."""
+    if OpenEXR.global_thread_count() == 0:
+        OpenEXR.set_global_thread_count(len(os.sched_getaffinity(0)))
     dtype = DTYPES[precision]
     parts = []
     for part in image.parts:

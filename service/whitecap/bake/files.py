@@ -40,8 +40,33 @@ def describe_os_error(error: OSError, path: Path | str) -> str:
     return f"cannot write {path}: {reason}"
 
 
-def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
-    """Write folder/name so that it either does not exist or holds all of data, never a part."""
+@dataclass(frozen=True)
+class PartialFile:
+    """A file written whole and fsynced under PARTIAL_DIR, not yet in place."""
+
+    folder: Path
+    partial: Path
+    record: FileRecord
+
+    @property
+    def target(self) -> Path:
+        return self.folder / self.record.name
+
+    def commit(self) -> FileRecord:
+        """Rename into place: the file then either does not exist or holds all of its data."""
+        try:
+            os.replace(self.partial, self.target)
+            fsync_dir(self.target.parent)
+        except OSError as error:
+            self.discard()
+            raise BakeError(describe_os_error(error, self.target)) from None
+        return self.record
+
+    def discard(self) -> None:
+        self.partial.unlink(missing_ok=True)
+
+
+def write_partial(folder: Path, name: str, data: bytes) -> PartialFile:
     target = folder / name
     partial = folder / PARTIAL_DIR / f"{name.replace('/', '__')}.{uuid.uuid4().hex}"
     try:
@@ -51,12 +76,15 @@ def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(partial, target)
-        fsync_dir(target.parent)
     except OSError as error:
         partial.unlink(missing_ok=True)
         raise BakeError(describe_os_error(error, target)) from None
-    return FileRecord(name, hashlib.sha256(data).hexdigest(), len(data))
+    return PartialFile(folder, partial, FileRecord(name, hashlib.sha256(data).hexdigest(), len(data)))
+
+
+def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
+    """Write folder/name so that it either does not exist or holds all of data, never a part."""
+    return write_partial(folder, name, data).commit()
 
 
 def fsync_dir(folder: Path) -> None:

@@ -89,8 +89,8 @@ def _run(job: BakeJob, todo: list[int], done: Callable[[FrameRecord, str], None]
 
     baker = FrameBaker(job)
     try:
-        for index in todo:
-            done(baker.bake(index), baker.device)
+        for record in baker.bake_many(todo):
+            done(record, baker.device)
     finally:
         baker.close()
     return 0

@@ -6,12 +6,14 @@ bytes never depend on where it was baked. Foam needs no coordination: its histor
 """
 
 import threading
-from collections import OrderedDict
+from collections import OrderedDict, deque
+from collections.abc import Iterable, Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 from whitecap import __version__
 from whitecap.bake.exr import encode
-from whitecap.bake.files import write_atomic
+from whitecap.bake.files import PartialFile, write_partial
 from whitecap.bake.layout import frame_images
 from whitecap.bake.manifest import FrameRecord
 from whitecap.bake.options import BakeJob, BakeOptions, frame_number
@@ -20,6 +22,7 @@ from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 _KEPT_ENGINES = 2  # per worker process: a long-lived cluster serves one bake after another
+_FRAMES_IN_FLIGHT = 3  # frames being encoded and written (on two threads) while the next is computed
 
 
 def device_label(ocean: Ocean) -> str:
@@ -41,14 +44,43 @@ class FrameBaker:
         self.device = device_label(self.ocean)
 
     def bake(self, index: int) -> FrameRecord:
+        return next(self.bake_many([index]))
+
+    def bake_many(self, indices: Iterable[int]) -> Iterator[FrameRecord]:
+        """Records in the order of indices, each once its files are in place. Frame i + 1 is computed
+        while earlier frames are encoded and written on other threads (EXR compression, file writes
+        and the OpenCL queue all run outside the GIL); files are renamed into place here, in order, so
+        that a failure leaves exactly the frames before it."""
+        pending: deque[Future[tuple[int, float, tuple[PartialFile, ...]]]] = deque()
+
+        def finish() -> FrameRecord:
+            index, t, partials = pending.popleft().result()
+            return FrameRecord(index, frame_number(index), t, tuple(p.commit() for p in partials))
+
+        with ThreadPoolExecutor(_FRAMES_IN_FLIGHT - 1, thread_name_prefix="whitecap-bake-write") as writer:
+            try:
+                for index in indices:
+                    options = self.options
+                    t = options.time(index)
+                    frame = self.ocean.frame(t, options.outputs, index=index, half=options.precision == "half")
+                    pending.append(writer.submit(self._write, frame, index, t))
+                    while len(pending) >= _FRAMES_IN_FLIGHT:
+                        yield finish()
+                while pending:
+                    yield finish()
+            finally:
+                for future in pending:
+                    if not future.cancel() and future.exception() is None:
+                        for partial in future.result()[2]:
+                            partial.discard()
+
+    def _write(self, frame, index: int, t: float) -> tuple[int, float, tuple[PartialFile, ...]]:
         options = self.options
-        t = options.time(index)
-        frame = self.ocean.frame(t, options.outputs, index=index)
-        files = tuple(
-            write_atomic(self.folder, image.path, encode(image, options.precision, options.compression))
+        partials = tuple(
+            write_partial(self.folder, image.path, encode(image, options.precision, options.compression))
             for image in frame_images(frame, options, self.parameters, __version__)
         )
-        return FrameRecord(index, frame_number(index), t, files)
+        return index, t, partials
 
     def close(self) -> None:
         self.ocean.close()
@@ -75,4 +107,4 @@ def bake_frames(job: BakeJob, indices: list[int]) -> tuple[list[FrameRecord], st
     """A Dask task: bake these frames with this process's engine; (records, device label)."""
     baker, lock = _engine(job)
     with lock:  # a worker with several threads shares one engine and its foam history
-        return [baker.bake(i) for i in indices], baker.device
+        return list(baker.bake_many(indices)), baker.device

@@ -16,6 +16,7 @@ from whitecap.settings import OUTPUTS
 
 BAKE_SIZE = 512  # issue 7's bake target
 SERVICE_SIZE = 512
+BAKE_COMPRESSIONS = ("zip", "rle", "none")  # zip (the default, and Blender's) is the target row
 SUBSCRIBERS = (1, 8)
 STREAM_CHANNELS = ("height", "displacement", "normal", "foam")
 FAST = 240.0  # Hz: subscribers ask for this, so the tick rate is bound by the compute, not by a rate
@@ -31,7 +32,7 @@ class Throughput:
 
 def bake_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
     for row in rows:
-        if row.what.startswith(f"bake {BAKE_SIZE}²") and row.fps is not None:
+        if row.what.startswith(f"bake {BAKE_SIZE}²") and row.what.endswith("(zip)") and row.fps is not None:
             return row.fps
     return None
 
@@ -48,7 +49,8 @@ def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Thro
     rows = []
     for device in plan.grid.devices:
         progress(f"bake throughput on {device}")
-        rows.append(bake_throughput(plan.config, device, frames=6 if plan.quick else 20))
+        for compression in BAKE_COMPRESSIONS[:1] if plan.quick else BAKE_COMPRESSIONS:
+            rows.append(bake_throughput(plan.config, device, frames=6 if plan.quick else 20, compression=compression))
         for count in SUBSCRIBERS:
             progress(f"service throughput on {device}, {count} subscribers")
             rows.append(service_throughput(plan.config, device, count, seconds=2.0 if plan.quick else 8.0))
@@ -59,10 +61,11 @@ def bake_config(config: OceanConfig, size: int) -> OceanConfig:
     return OceanConfig(config.sea, settings_at(config, size, 1, config.ocean.normals))
 
 
-def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = BAKE_SIZE) -> Throughput:
-    """Marginal frames/s of a serial bake (all outputs, half EXR, zip): two bakes of F and 3F frames,
+def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = BAKE_SIZE,
+                    compression: str = "zip") -> Throughput:
+    """Marginal frames/s of a serial bake (all outputs, half EXR): two bakes of F and 3F frames,
     2F / (t(3F) - t(F)), so start-up (context, programs, foam history) cancels."""
-    what = f"bake {size}², all outputs, half EXR (zip)"
+    what = f"bake {size}², all outputs, half EXR ({compression})"
     if reason := _missing("whitecap.bake"):
         return Throughput(what, device, None, reason)
     from whitecap.bake import BakeOptions, bake
@@ -71,7 +74,8 @@ def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = B
     try:
         with tempfile.TemporaryDirectory(prefix="whitecap-bench-bake-") as folder:
             def seconds(count: int) -> float:
-                options = BakeOptions(frames=count, fps=60.0, outputs=OUTPUTS, precision="half")
+                options = BakeOptions(frames=count, fps=60.0, outputs=OUTPUTS, precision="half",
+                                      compression=compression)
                 start = time.perf_counter()
                 bake(job, options, Path(folder) / str(count), device=device, progress=False)
                 return time.perf_counter() - start
