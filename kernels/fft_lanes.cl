@@ -2,6 +2,9 @@
    lane, so every butterfly is a plain vector operation over lines and every load a whole cache line.
    Pass 1 evolves h~(k, t) and transforms along ky; pass 2 along kx. Each pass reads its lines
    contiguously across lanes and writes them transposed, so the result is in natural (y, x) order.
+   Everything a work-item reads lies in one contiguous block ("lane-group blocks": [group][line
+   position][lane]), which keeps its pages few: reading a column strip of rows N apart would touch
+   a page per row and miss the TLB at N >= 1024.
    Compile-time: WC_N (a power of two, >= WC_LANES), WC_LOG2N, WC_LANES (8 or 16). */
 #include "complex.h"
 
@@ -41,19 +44,23 @@ inline void inverse_fft_lanes(__local cvec* x, __global const cfloat* twiddle) {
     }
 }
 
-/* out[(first + l) N + j] = lane l of x[j]. */
-inline void store_transposed(__local const cvec* x, __global cfloat* out, int first) {
+/* Lane l of x[j] to element (first + l, j) of an N x N plane: in natural order, out[(first + l) N + j],
+   or in lane-group blocks, out[((j / L) N + first + l) L + j % L], so that lanes of the next pass
+   (consecutive j) are consecutive. */
+inline void store_transposed(__local const cvec* x, __global cfloat* out, int first, int blocks) {
     float re[WC_LANES], im[WC_LANES];
+    size_t stride = blocks ? WC_LANES : WC_N;
     for (int j = 0; j < WC_N; ++j) {
         vstore_real(x[j].re, 0, re);
         vstore_real(x[j].im, 0, im);
-        for (int l = 0; l < WC_LANES; ++l) out[(size_t)(first + l) * WC_N + j] = (cfloat)(re[l], im[l]);
+        __global cfloat* to = out + (blocks ? (size_t)(j / WC_LANES) * WC_N * WC_LANES + j % WC_LANES : j);
+        for (int l = 0; l < WC_LANES; ++l) to[(first + l) * stride] = (cfloat)(re[l], im[l]);
     }
 }
 
-/* Global size N / WC_LANES: lanes are the columns x0 + l. h0 is packed per lane group,
-   h0[((ky N + x0) 4 + c) WC_LANES + l] for c = (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k)));
-   transposed: (P, N, N) with plane p's column x at row x (x-major). */
+/* Global size N / WC_LANES: lanes are the columns x0 + l. In lane-group blocks (g = x0 / L):
+   h0[((g N + ky) 4 + c) L + l] for c = (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))),
+   omega[(g N + ky) L + l]; transposed: (P, N, N), plane p in lane-group blocks of y. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const double* omega, const double t,
                                        const float dk, const int planes_count, __constant float16* weights,
@@ -63,30 +70,32 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     float lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
     real kx = vload_real(0, lane);
+    size_t block = (size_t)x0 * WC_N;
     for (int iy = 0; iy < WC_N; ++iy) {
-        __global const float* h = h0 + ((size_t)iy * WC_N + x0) * 4;
+        __global const float* h = h0 + (block + iy * WC_LANES) * 4;
         height[iy] = evolved_height(cvec_of(vload_real(0, h), vload_real(1, h)),
                                     cvec_of(vload_real(2, h), vload_real(3, h)),
-                                    vload_dreal(0, omega + (size_t)iy * WC_N + x0), t);
+                                    vload_dreal(0, omega + block + iy * WC_LANES), t);
     }
     for (int p = 0; p < planes_count; ++p) {
         float16 w = weights[p];
         for (int iy = 0; iy < WC_N; ++iy)
             line[bit_reversed(iy)] = packed_spectrum(w, multiplier_basis_at(kx, wave_number(iy, dk)), height[iy]);
         inverse_fft_lanes(line, twiddle);
-        store_transposed(line, transposed + (size_t)p * WC_N * WC_N, x0);
+        store_transposed(line, transposed + (size_t)p * WC_N * WC_N, x0, 1);
     }
 }
 
-/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, read from the column pass's transposed
-   planes and written to planes in natural order. */
+/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, read from the column pass's blocks and
+   written to planes in natural order. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_rows_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
                             __global cfloat* planes) {
     __local cvec line[WC_N];
     int y0 = get_global_id(0) * WC_LANES;
     size_t plane = (size_t)get_global_id(1) * WC_N * WC_N;
-    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(transposed + plane + (size_t)kx * WC_N + y0);
+    __global const cfloat* block = transposed + plane + (size_t)y0 * WC_N;
+    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
     inverse_fft_lanes(line, twiddle);
-    store_transposed(line, planes + plane, y0);
+    store_transposed(line, planes + plane, y0, 0);
 }

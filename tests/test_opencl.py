@@ -128,13 +128,13 @@ def test_a_returned_frame_is_not_overwritten_by_the_next(device):
         assert np.array_equal(first.cascades[0][name], values), name
 
 
-def test_the_lanes_layout_of_h0_holds_each_component_in_runs_of_lanes():
+def test_the_lanes_layout_of_h0_holds_each_component_in_runs_of_lanes_per_column_block():
     rng = np.random.default_rng(3)
     h0 = rng.standard_normal((16, 16)) + 1j * rng.standard_normal((16, 16))
     minus = rng.standard_normal((16, 16)) + 1j * rng.standard_normal((16, 16))
     flat = packed_h0(h0, minus, LANES).reshape(-1)
     y, x = 5, 11
-    start = (y * 16 + x - x % LANES) * 4 + x % LANES
+    start = ((x // LANES * 16 + y) * 4) * LANES + x % LANES
     components = flat[start:start + 4 * LANES:LANES]
     assert np.array_equal(components, np.float32([h0[y, x].real, h0[y, x].imag, minus[y, x].real, minus[y, x].imag]))
 

@@ -1,3 +1,4 @@
+import numpy as np
 import pytest
 
 from whitecap.runtime import (KERNEL_SOURCES, PROGRAM_SOURCES, KernelBuildError, NoDeviceError, Runtime, cache_dir,
@@ -33,3 +34,16 @@ def test_a_failed_build_carries_its_log_options_and_files(device, monkeypatch, t
     assert "WC_WG" in error.value.log or "WC_LOG2N" in error.value.log
     assert "-DWC_N=64" in error.value.options
     assert "fft_groups.cl" in str(error.value)
+
+
+def test_host_outputs_recycle_memory_only_once_no_array_holds_it(device):
+    runtime = Runtime(choose_device(device)[0])
+    first, buffer = runtime.host_output((64, 64), np.float32)
+    address, part = first.ctypes.data, first[3:5]
+    del first, buffer
+    second, buffer = runtime.host_output((64, 64), np.float32)
+    assert second.ctypes.data != address  # `part` still views the first block
+    del part, second, buffer
+    third, buffer = runtime.host_output((64, 64), np.float32)
+    assert third.ctypes.data == address
+    assert third.ctypes.data % (runtime.info.device.mem_base_addr_align // 8) == 0

@@ -47,20 +47,26 @@ def column_batch(device: cl.Device, size: int, work_group: int) -> int:
     return batch
 
 
+def lane_blocks(values: np.ndarray, lanes: int) -> np.ndarray:
+    """(N, N, ...) over (ky, kx) as the lanes strategy reads it: (N / lanes, N, ..., lanes), block g
+    holding columns g lanes ... (g + 1) lanes - 1 for every row, lanes last (fft_lanes.cl)."""
+    n = values.shape[0]
+    grouped = values.reshape(n, n // lanes, lanes, *values.shape[2:])  # (ky, g, l, ...)
+    return np.ascontiguousarray(np.moveaxis(np.moveaxis(grouped, 1, 0), 2, -1))  # (g, ky, ..., l)
+
+
 def packed_h0(h0: np.ndarray, h0_minus_conj: np.ndarray, lanes: int = 1) -> np.ndarray:
-    """(re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))) per k, as float4 (lanes 1), or per
-    group of `lanes` adjacent k as four runs of `lanes` floats (the lanes strategy's vector loads)."""
+    """(re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))) per k, as float4 (lanes 1), or in
+    lane-group blocks (the lanes strategy's vector loads)."""
     packed = np.stack([h0.real, h0.imag, h0_minus_conj.real, h0_minus_conj.imag], axis=-1).astype(np.float32)
-    if lanes == 1:
-        return packed
-    n = h0.shape[0]
-    return np.ascontiguousarray(packed.reshape(n, n // lanes, lanes, 4).transpose(0, 1, 3, 2))
+    return packed if lanes == 1 else lane_blocks(packed, lanes)
 
 
 class _Cascade:
     def __init__(self, runtime: Runtime, plan, size: int, lanes: int) -> None:
         self.h0_g = runtime.upload(packed_h0(plan.h0, plan.h0_minus_conj, lanes))
-        self.omega_g = runtime.upload(plan.omega.astype(np.float64))
+        omega = plan.omega.astype(np.float64)
+        self.omega_g = runtime.upload(omega if lanes == 1 else lane_blocks(omega, lanes))
         self.dk = np.float32(2.0 * math.pi / plan.patch)
         self.spacing = np.float32(plan.spacing)
         self.history_g = [runtime.zeros(4 * size * size) for _ in (0, 1)]

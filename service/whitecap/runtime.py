@@ -2,6 +2,7 @@
 
 import math
 import os
+import sys
 from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
@@ -13,6 +14,7 @@ import pyopencl as cl
 _STAGES = ("normals.cl", "foam.cl", "surface.cl")
 # The sources of each FFT strategy's program (whitecap.opencl.fft_strategy).
 PROGRAM_SOURCES = {"groups": ("evolve.cl", "fft_groups.cl", *_STAGES), "lanes": ("evolve.cl", "fft_lanes.cl", *_STAGES)}
+HOST_MEMORY_KEPT = 6  # recycled output blocks per size
 KERNEL_SOURCES = tuple(dict.fromkeys(name for sources in PROGRAM_SOURCES.values() for name in sources))
 
 
@@ -116,6 +118,7 @@ class Runtime:
         self.profiling = profiling
         self.events: list[tuple[str, cl.Event]] = []  # (stage, event) of each command, when profiling
         self._programs: dict[tuple, cl.Program] = {}
+        self._host_memory: dict[int, list[np.ndarray]] = {}  # nbytes: blocks host_output may recycle
 
     def record(self, stage: str, event: cl.Event) -> cl.Event:
         """Keeps a command's event for per-stage timing (whitecap bench --profile); a no-op unless profiling."""
@@ -150,15 +153,28 @@ class Runtime:
         return bool(self.info.device.host_unified_memory)
 
     def host_output(self, shape: tuple[int, ...], dtype: type) -> tuple[np.ndarray, cl.Buffer]:
-        """A new host array, aligned for the device, and a buffer over its memory for a kernel to
-        write; read it after mapped_for_reading."""
+        """A host array, aligned for the device, and a buffer over its memory for a kernel to write;
+        read it after mapped_for_reading. The memory is recycled from an earlier output once nothing
+        holds any array over it any more (a fresh allocation would cost page faults and zeroing)."""
         align = max(self.info.device.mem_base_addr_align // 8, 64)
         nbytes = np.dtype(dtype).itemsize * math.prod(shape)
-        raw = np.empty(nbytes + align, np.uint8)
+        raw = self._unused_host_memory(nbytes + align)
         start = -raw.ctypes.data % align
         array = raw[start:start + nbytes].view(dtype).reshape(shape)
         flags = cl.mem_flags.WRITE_ONLY | cl.mem_flags.USE_HOST_PTR
         return array, cl.Buffer(self.context, flags, hostbuf=array)
+
+    def _unused_host_memory(self, nbytes: int) -> np.ndarray:
+        pool = self._host_memory.setdefault(nbytes, [])
+        for raw in pool:
+            # Every array over raw's memory is a view whose base is raw; held only by the pool's list
+            # and by this call's argument, raw has none left.
+            if sys.getrefcount(raw) == 3:
+                return raw
+        raw = np.empty(nbytes, np.uint8)
+        if len(pool) < HOST_MEMORY_KEPT:
+            pool.append(raw)
+        return raw
 
     def mapped_for_reading(self, buffer: cl.Buffer, array: np.ndarray) -> cl.Event:
         """Makes a host_output buffer's writes visible in its array (zero-copy where the driver allows)."""

@@ -14,6 +14,10 @@ OUTPUT_SETS: dict[str, tuple[str, ...]] = {
 NORMALS = ("finite-difference", "spectral")
 SIZES = (128, 256, 512, 1024, 2048)
 WHITECAP, REFERENCE = "whitecap", "whitecap float64"
+# whitecap with the work-group FFT (the GPU strategy, and the CPU one before the lanes FFT) beside the
+# default, for the full frame and height-only at one cascade
+WHITECAP_GROUPS = "whitecap groups-FFT"
+GROUPS_OUTPUTS = ("height", "frame")
 
 
 def normals_label(normals: str | None) -> str:
@@ -26,7 +30,7 @@ def uses_normals(outputs: str) -> bool:
 
 @dataclass(frozen=True)
 class Case:
-    implementation: str  # WHITECAP, REFERENCE or a peer's name
+    implementation: str  # WHITECAP, WHITECAP_GROUPS, REFERENCE or a peer's name
     device: str  # an OpenCL device index ("0:0") or "cpu"
     size: int
     cascades: int
@@ -48,6 +52,7 @@ class Grid:
     devices: tuple[str, ...] = ()  # OpenCL device indices
     reference: bool = True  # time the float64 backend too (one cascade, no foam: its history is costly)
     peers: bool = True
+    groups: bool = True  # also time WHITECAP_GROUPS
 
     def cases(self, size: int) -> list[Case]:
         """Every whitecap case of one N: the OpenCL devices, then the float64 backend."""
@@ -57,6 +62,13 @@ class Grid:
             for cascades in self.cascades
             for outputs, normals in self._output_normals()
         ]
+        if self.groups:
+            cases += [
+                Case(WHITECAP_GROUPS, device, size, 1, outputs, normals)
+                for device in self.devices
+                for outputs, normals in self._output_normals()
+                if outputs in GROUPS_OUTPUTS and normals in (None, "finite-difference")
+            ]
         if self.reference:
             cases += [
                 Case(REFERENCE, "cpu", size, 1, outputs, normals)

@@ -10,14 +10,14 @@ from whitecap.opencl import OpenCLBackend
 
 
 def open_ocean(config: OceanConfig, device: str, size: int, cascades: int, normals: str,
-               profiling: bool = False) -> Ocean:
+               profiling: bool = False, strategy: str | None = None) -> Ocean:
     settings = settings_at(config, size, cascades, normals)
-    if not profiling:
+    if not profiling and strategy is None:
         return Ocean.from_settings(config.sea, settings, device=device)
-    # Ocean has no profiling switch: build it on the float64 backend (cheap to make), then swap in
-    # an OpenCL backend whose queue profiles.
+    # Ocean has no profiling or FFT-strategy switch: build it on the float64 backend (cheap to make),
+    # then swap in an OpenCL backend with them.
     ocean = Ocean.from_settings(config.sea, settings, backend="reference")
-    ocean.backend = OpenCLBackend(ocean.plan, device, profiling=True)
+    ocean.backend = OpenCLBackend(ocean.plan, device, profiling=profiling, strategy=strategy)
     return ocean
 
 
@@ -28,15 +28,16 @@ class Oceans:
     def __init__(self, config: OceanConfig, profiling: bool = False) -> None:
         self.config, self.profiling = config, profiling
         self._group: tuple[str, int, int] | None = None
-        self._oceans: dict[str, Ocean] = {}
+        self._oceans: dict[tuple[str, str | None], Ocean] = {}
 
-    def get(self, device: str, size: int, cascades: int, normals: str) -> Ocean:
+    def get(self, device: str, size: int, cascades: int, normals: str, strategy: str | None = None) -> Ocean:
         if self._group != (device, size, cascades):
             self.close()
             self._group = (device, size, cascades)
-        if normals not in self._oceans:
-            self._oceans[normals] = open_ocean(self.config, device, size, cascades, normals, self.profiling)
-        return self._oceans[normals]
+        key = (normals, strategy)
+        if key not in self._oceans:
+            self._oceans[key] = open_ocean(self.config, device, size, cascades, normals, self.profiling, strategy)
+        return self._oceans[key]
 
     def close(self) -> None:
         for ocean in self._oceans.values():

@@ -4,7 +4,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from whitecap.bench.errors import Errors, resolution_errors, same_grid_errors
-from whitecap.bench.grid import OUTPUT_SETS, REFERENCE, Case, Grid
+from whitecap.bench.grid import OUTPUT_SETS, REFERENCE, WHITECAP_GROUPS, Case, Grid
 from whitecap.bench.oceans import Oceans
 from whitecap.bench.peers import Peer
 from whitecap.bench.references import ERROR_OUTPUTS, References
@@ -73,7 +73,8 @@ def _open_whitecap(references: References, oceans: Oceans, case: Case) -> Subjec
     if case.implementation == REFERENCE:
         reference = references.ocean(case.size, normals, case.cascades)
         return Subject(lambda t: reference.frame(t, outputs))
-    ocean = oceans.get(case.device, case.size, case.cascades, normals)
+    strategy = "groups" if case.implementation == WHITECAP_GROUPS else None
+    ocean = oceans.get(case.device, case.size, case.cascades, normals, strategy)
     return Subject(lambda t: ocean.frame(t, outputs), lambda: ocean.backend.launches)
 
 
