@@ -86,16 +86,40 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     }
 }
 
-/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, read from the column pass's blocks and
-   written to planes in natural order. */
+/* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx. */
+inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
+    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
+    inverse_fft_lanes(line, twiddle);
+}
+
+/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, written to planes in natural order. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_rows_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
                             __global cfloat* planes) {
     __local cvec line[WC_N];
     int y0 = get_global_id(0) * WC_LANES;
     size_t plane = (size_t)get_global_id(1) * WC_N * WC_N;
-    __global const cfloat* block = transposed + plane + (size_t)y0 * WC_N;
-    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
-    inverse_fft_lanes(line, twiddle);
+    transformed_rows(line, transposed + plane + (size_t)y0 * WC_N, twiddle);
     store_transposed(line, planes + plane, y0, 0);
+}
+
+/* A height-only frame's last pass: plane 0 holds h alone (its real part), written straight to the
+   (N, N) height output as float32, or float16 rounded to nearest even when as_half. Global size N / L. */
+__kernel __attribute__((reqd_work_group_size(1, 1, 1)))
+void inverse_fft_rows_to_height_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
+                                      __global float* height, const int as_half) {
+    __local cvec line[WC_N];
+    int y0 = get_global_id(0) * WC_LANES;
+    transformed_rows(line, transposed + (size_t)y0 * WC_N, twiddle);
+    float re[WC_LANES];
+    for (int j = 0; j < WC_N; ++j) {
+        vstore_real(line[j].re, 0, re);
+        for (int l = 0; l < WC_LANES; ++l) {
+            size_t i = (size_t)(y0 + l) * WC_N + j;
+            if (as_half)
+                vstore_half_rte(re[l], i, (__global half*)height);
+            else
+                height[i] = re[l];
+        }
+    }
 }

@@ -6,7 +6,10 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
+from whitecap.opencl import lanes_local_memory
 from whitecap.runtime import list_devices
+
+LARGEST_TESTED_SIZE = 2048
 
 settings.register_profile("ci", deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("ci")
@@ -24,7 +27,9 @@ DEVICES = opencl_devices()
 
 
 def strategies(info) -> tuple[str, ...]:
-    return ("lanes", "groups") if info.kind == "cpu" else ("groups",)
+    """groups everywhere; lanes on a CPU whose local memory holds the largest tested grid's lines."""
+    lanes = info.kind == "cpu" and lanes_local_memory(LARGEST_TESTED_SIZE) <= info.device.local_mem_size
+    return ("lanes", "groups") if lanes else ("groups",)
 
 
 DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in strategies(d)]

@@ -103,6 +103,10 @@ def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
     _, cl = pair(device, SEAS["jonswap"])
     before = cl.backend.launches
     cl.frame(1.0, ("height",))
+    fused = cl.backend.strategy == "lanes"  # the last FFT pass writes the height itself
+    assert cl.backend.launches - before == (2 if fused else 3)
+    before = cl.backend.launches
+    cl.frame(1.0, ("height", "normal"))
     assert cl.backend.launches - before == 3
     assert cl.backend._packing(("h",))[0].planes == 1
 
@@ -110,13 +114,17 @@ def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
 def test_the_strategy_follows_the_device_and_the_environment(device, monkeypatch):
     info, _ = choose_device(device)
     chosen = os.environ["WHITECAP_FFT"]
-    assert fft_strategy(info) == chosen
+    assert fft_strategy(info, 256) == chosen
     monkeypatch.delenv("WHITECAP_FFT")
-    assert fft_strategy(info) == ("lanes" if info.kind == "cpu" else "groups")
-    assert fft_strategy(info, "groups") == "groups"
+    assert fft_strategy(info, 256) == ("lanes" if info.kind == "cpu" else "groups")
+    assert fft_strategy(info, 256, "groups") == "groups"
+    too_big = 2 * info.device.local_mem_size // (2 * LANES * 8)
+    assert fft_strategy(info, too_big) == "groups"
+    with pytest.raises(ValueError, match="needs .* bytes of local memory"):
+        fft_strategy(info, too_big, "lanes")
     monkeypatch.setenv("WHITECAP_FFT", "radix-3")
     with pytest.raises(ValueError, match="WHITECAP_FFT must be one of groups, lanes"):
-        fft_strategy(info)
+        fft_strategy(info, 256)
 
 
 def test_a_returned_frame_is_not_overwritten_by_the_next(device):

@@ -25,11 +25,21 @@ LANES = 8  # lines per work-item of the lanes strategy: float8, a 32-byte AVX re
 STRATEGIES = ("groups", "lanes")
 
 
-def fft_strategy(device: DeviceInfo, requested: str | None = None) -> str:
-    """requested (or WHITECAP_FFT), else lanes on a CPU and groups elsewhere."""
-    choice = requested or os.environ.get("WHITECAP_FFT") or ("lanes" if device.kind == "cpu" else "groups")
+def lanes_local_memory(size: int) -> int:
+    """Bytes of local memory a lanes work-item holds: two lines of LANES complex floats."""
+    return 2 * size * LANES * 8
+
+
+def fft_strategy(device: DeviceInfo, size: int, requested: str | None = None) -> str:
+    """requested (or WHITECAP_FFT), else lanes on a CPU whose local memory holds its lines, and
+    groups elsewhere."""
+    fits = lanes_local_memory(size) <= device.device.local_mem_size
+    choice = requested or os.environ.get("WHITECAP_FFT") or ("lanes" if device.kind == "cpu" and fits else "groups")
     if choice not in STRATEGIES:
         raise ValueError(f"WHITECAP_FFT must be one of {', '.join(STRATEGIES)}, got {choice!r}")
+    if choice == "lanes" and not fits:
+        raise ValueError(f"the lanes FFT at N={size} needs {lanes_local_memory(size)} bytes of local memory; "
+                         f"{device.name} has {device.device.local_mem_size}: use WHITECAP_FFT=groups")
     return choice
 
 
@@ -79,7 +89,7 @@ class OpenCLBackend:
     def __init__(self, plan: OceanPlan, device: str | None = None, profiling: bool = False,
                  strategy: str | None = None) -> None:
         info, self.device_reason = choose_device(device)
-        self.strategy = fft_strategy(info, strategy)
+        self.strategy = fft_strategy(info, plan.settings.size, strategy)
         self.runtime = rt = Runtime(info, profiling)
         self.plan, self.settings = plan, plan.settings
         n = self.size = self.settings.size
@@ -93,6 +103,7 @@ class OpenCLBackend:
         if self.strategy == "lanes":
             self.first_pass, self.second_pass = (self.program.inverse_fft_columns_evolved_lanes,
                                                  self.program.inverse_fft_rows_lanes)
+            self.second_pass_to_height = self.program.inverse_fft_rows_to_height_lanes
             self.transposed_g = rt.zeros(len(PAIRS) * n * n * 8)
         else:
             self.first_pass, self.second_pass = self.program.inverse_fft_rows_evolved, self.program.inverse_fft_columns
@@ -115,8 +126,14 @@ class OpenCLBackend:
                                       self.runtime.upload(packing.slots()))
         return self._packings[fields]
 
-    def _transform(self, cascade: int, t: float, outputs: frozenset[str]) -> cl.Buffer:
-        """Inverse FFTs of the fields the outputs need into planes_g; returns the slot table."""
+    def fuses_height(self, outputs: frozenset[str]) -> bool:
+        """Whether the last FFT pass writes the output itself: height alone, on the lanes strategy."""
+        return self.strategy == "lanes" and outputs == frozenset({"height"})
+
+    def _transform(self, cascade: int, t: float, outputs: frozenset[str],
+                   height: tuple[cl.Buffer, bool] | None = None) -> cl.Buffer:
+        """Inverse FFTs of the fields the outputs need into planes_g, or with `height` (its buffer and
+        whether half) where fuses_height, straight into that output; returns the slot table."""
         packing, weights_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
         if packing.planes:
             c, q, n, record = self.cascades[cascade], self.runtime.queue, self.size, self.runtime.record
@@ -124,8 +141,12 @@ class OpenCLBackend:
             if self.strategy == "lanes":
                 groups = (n // LANES,)
                 record("fft pass 1 + evolve", self.first_pass(q, groups, (1,), *evolve_args, self.transposed_g))
-                record("fft pass 2", self.second_pass(q, (*groups, packing.planes), (1, 1), self.transposed_g,
-                                                      self.twiddle_g, self.planes_g))
+                if height:
+                    record("fft pass 2 + height", self.second_pass_to_height(
+                        q, groups, (1,), self.transposed_g, self.twiddle_g, height[0], np.int32(height[1])))
+                else:
+                    record("fft pass 2", self.second_pass(q, (*groups, packing.planes), (1, 1), self.transposed_g,
+                                                          self.twiddle_g, self.planes_g))
             else:
                 wg = self.work_group
                 record("fft pass 1 + evolve", self.first_pass(q, (wg, n), (wg, 1), *evolve_args, self.planes_g))
@@ -141,10 +162,6 @@ class OpenCLBackend:
     def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
                 half: bool = False) -> dict[str, np.ndarray]:
         n, q = self.size, self.runtime.queue
-        slots_g = self._transform(cascade, t, outputs)
-        bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
-        mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
-        history = self.cascades[cascade].history_g
         rt, out = self.runtime, dict(self.outputs_g)
         result, mapped = {}, []
         for name in outputs:
@@ -155,12 +172,10 @@ class OpenCLBackend:
                 mapped.append(name)
             else:
                 result[name] = np.empty(shape, dtype)
-        rt.record("surface", self.assemble(
-            q, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade), np.int32(bits),
-            np.int32(half), self.foam_range, mix4, *history, out["height"], out["displacement"], out["normal"], out["jacobian"],
-            out["foam"],
-        ))
-        self.launches += 1
+        if self.fuses_height(outputs):
+            self._transform(cascade, t, outputs, height=(out["height"], half))
+        else:
+            self._assemble(cascade, t, outputs, mix, half, out)
         for name in outputs:
             if name in mapped:
                 rt.record("download", rt.mapped_for_reading(out[name], result[name]))
@@ -168,6 +183,21 @@ class OpenCLBackend:
                 rt.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
         q.finish()
         return result
+
+    def _assemble(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None, half: bool,
+                  out: dict[str, cl.Buffer]) -> None:
+        """The transforms, then the surface pass writing every requested output into out."""
+        n = self.size
+        slots_g = self._transform(cascade, t, outputs)
+        bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
+        mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
+        history = self.cascades[cascade].history_g
+        self.runtime.record("surface", self.assemble(
+            self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
+            np.int32(bits), np.int32(half), self.foam_range, mix4, *history,
+            *(out[name] for name in ("height", "displacement", "normal", "jacobian", "foam")),
+        ))
+        self.launches += 1
 
     def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
         n = self.size

@@ -3,7 +3,7 @@
 import pytest
 
 from whitecap import Ocean
-from whitecap.bench.grid import WHITECAP, Case
+from whitecap.bench.grid import OUTPUT_SETS, WHITECAP, Case
 from whitecap.bench.oceans import open_ocean
 from whitecap.bench.profile import profile_case, profile_table
 from whitecap.config import load_config
@@ -16,9 +16,11 @@ def test_profile_counts_launches_and_times_every_stage(device, outputs, normals)
     case = Case(WHITECAP, device, 32, 1, outputs, normals)
     with open_ocean(CONFIG, device, 32, 1, normals or "spectral", profiling=True) as ocean:
         profile = profile_case(ocean, case, t=50.0, frames=4)
-    assert profile.launches >= 3.0  # evolve+rows, columns, surface at least
-    assert {"fft pass 1 + evolve", "fft pass 2", "surface", "download"} <= set(profile.stages_ms)
-    assert all(profile.stages_ms[stage] > 0.0 for stage in ("fft pass 1 + evolve", "fft pass 2", "surface"))
+        fused = ocean.backend.fuses_height(frozenset(OUTPUT_SETS[outputs]))
+    computing = ("fft pass 1 + evolve", "fft pass 2 + height") if fused else ("fft pass 1 + evolve", "fft pass 2", "surface")
+    assert profile.launches >= len(computing)
+    assert {*computing, "download"} <= set(profile.stages_ms)
+    assert all(profile.stages_ms[stage] > 0.0 for stage in computing)
     assert profile.stages_ms["download"] >= 0.0  # a map of host memory on a CPU can take no time
     assert 0.0 < profile.device_ms <= profile.wall_ms * 1.05 + 0.05  # an in-order queue, finished in frame()
     assert "launches/frame" in profile_table([profile]).terminal()

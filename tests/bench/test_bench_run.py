@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from whitecap.bench.grid import REFERENCE, WHITECAP, Grid
+from whitecap.bench.grid import REFERENCE, WHITECAP, WHITECAP_GROUPS, Grid
 from whitecap.bench.output import Extras, write_outputs
 from whitecap.bench.peers import available_peers
 from whitecap.bench.run import Plan, run
@@ -29,8 +29,8 @@ def bench(device: str) -> tuple[Plan, list]:
 def test_every_case_is_timed_and_compared(device):
     plan, results = bench(device)
     # per N: 2 cascades x (height, frame fd, frame spectral, all fd, all spectral) on the device,
-    # 3 float64 cases (no foam), 2 NumPy peers
-    assert len(results) == 2 * (10 + 3 + 2)
+    # the groups FFT for height and frame fd at 1 cascade, 3 float64 cases (no foam), 2 NumPy peers
+    assert len(results) == 2 * (10 + 2 + 3 + 2)
     for r in results:
         assert r.timing is not None and r.timing.repeats >= 2 and r.note == "", r.case
         if r.case.cascades > 1:
@@ -39,8 +39,8 @@ def test_every_case_is_timed_and_compared(device):
             assert 0.0 < r.resolution.height < 1.0, r.case
         if r.case.cascades == 1 and r.case.outputs in ("frame", "all"):
             assert r.resolution.normal_deg > 0.0 and r.resolution.jacobian > 0.0
-        if r.case.implementation == WHITECAP:
-            assert r.errors.height < 1e-5 and r.launches >= 3 * r.case.cascades, r.case
+        if r.case.implementation in (WHITECAP, WHITECAP_GROUPS):
+            assert r.errors.height < 1e-5 and r.launches >= 2 * r.case.cascades, r.case
         if r.case.implementation == REFERENCE:
             assert r.errors.height == 0.0 and r.launches is None
         if r.case.implementation == "numpy float64":
