@@ -8,17 +8,9 @@ inline cfloat cmul(cfloat a, cfloat b) { return (cfloat)(a.x * b.x - a.y * b.y, 
 
 inline cfloat cmul_i(cfloat a) { return (cfloat)(-a.y, a.x); }
 
-/* Complex numbers over WC_LANES vector lanes (one line or wave vector per lane; WC_LANES 1: scalar),
+/* Complex numbers over WC_LANES (8) vector lanes (one line or wave vector per lane; WC_LANES 1: scalar),
    real and imaginary parts apart, so that every operation is a plain vector operation. */
-#if WC_LANES == 16
-typedef float16 real;
-typedef double16 dreal;
-#define vload_real vload16
-#define vstore_real vstore16
-#define vstore_half_real vstore_half16_rte
-#define vload_dreal vload16
-#define convert_real convert_float16
-#elif WC_LANES == 8
+#if WC_LANES == 8
 typedef float8 real;
 typedef double8 dreal;
 #define vload_real vload8
@@ -73,16 +65,11 @@ inline cvec cvec_exp_i(real phi) {
 }
 
 /* WC_LANES consecutive stored complex numbers as one cvec. */
-#if WC_LANES > 1
+#if WC_LANES == 8
 inline cvec load_lanes(__global const cfloat* from) {
     __global const float* f = (__global const float*)from;
-#if WC_LANES == 16
-    float16 a = vload16(0, f), b = vload16(1, f);
-    return cvec_of((float16)(a.even, b.even), (float16)(a.odd, b.odd));
-#else
     float16 a = vload16(0, f);
     return cvec_of(a.even, a.odd);
-#endif
 }
 #endif
 

@@ -5,7 +5,7 @@
    Everything a work-item reads lies in one contiguous block ("lane-group blocks": [group][line
    position][lane]), which keeps its pages few: reading a column strip of rows N apart would touch
    a page per row and miss the TLB at N >= 1024.
-   Compile-time: WC_N (a power of two, >= WC_LANES), WC_LOG2N, WC_LANES (8 or 16). */
+   Compile-time: WC_N (a power of two, >= WC_LANES), WC_LOG2N, WC_LANES (8). */
 #include "complex.h"
 
 inline int bit_reversed(int i) {

@@ -29,11 +29,18 @@ inline void store3(__global float* out, int i, vec3 v, int as_half) {
 #if WC_LANES == 1
     store_float3(out, i, (float3)(v.x, v.y, v.z), as_half);
 #else
-    float x[WC_LANES], y[WC_LANES], z[WC_LANES];
-    vstore_real(v.x, 0, x);
-    vstore_real(v.y, 0, y);
-    vstore_real(v.z, 0, z);
-    for (int l = 0; l < WC_LANES; ++l) store_float3(out, i + l, (float3)(x[l], y[l], z[l]), as_half);
+    /* the 24 interleaved floats as 16 + 8, by shuffles rather than a store per lane */
+    float16 head = (float16)(v.x.s0, v.y.s0, v.z.s0, v.x.s1, v.y.s1, v.z.s1, v.x.s2, v.y.s2, v.z.s2, v.x.s3, v.y.s3,
+                             v.z.s3, v.x.s4, v.y.s4, v.z.s4, v.x.s5);
+    float8 tail = (float8)(v.y.s5, v.z.s5, v.x.s6, v.y.s6, v.z.s6, v.x.s7, v.y.s7, v.z.s7);
+    size_t at = 3 * (size_t)i; /* in elements of the output's type */
+    if (as_half) {
+        vstore_half16_rte(head, 0, (__global half*)out + at);
+        vstore_half8_rte(tail, 0, (__global half*)out + at + 16);
+    } else {
+        vstore16(head, 0, out + at);
+        vstore8(tail, 0, out + at + 16);
+    }
 #endif
 }
 

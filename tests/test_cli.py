@@ -1,3 +1,4 @@
+import os
 import subprocess
 import sys
 
@@ -10,6 +11,7 @@ def test_info_lists_devices_the_choice_and_the_cache(device):
     out = whitecap("info", "--device", device)
     assert out.returncode == 0, out.stderr
     assert "OpenCL devices:" in out.stdout and f"using: {device}" in out.stdout
+    assert f"FFT strategy at N=512: {os.environ['WHITECAP_FFT']}" in out.stdout
     assert "kernel cache:" in out.stdout
 
 

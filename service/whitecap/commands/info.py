@@ -2,7 +2,10 @@
 
 import argparse
 
+from whitecap.opencl import fft_strategy
 from whitecap.runtime import NoDeviceError, cache_dir, choose_device, kernel_dir, list_devices
+
+FFT_SIZE_SHOWN = 512
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -22,6 +25,7 @@ def run(args: argparse.Namespace) -> int:
     except NoDeviceError as error:
         print(f"using: none ({error})")
         raise
+    print(f"FFT strategy at N={FFT_SIZE_SHOWN}: {fft_strategy(chosen, FFT_SIZE_SHOWN)} (WHITECAP_FFT=lanes|groups overrides)")
     print(f"kernels: {kernel_dir()}")
     print(f"kernel cache: {cache_dir()}")
     return 0
