@@ -35,7 +35,8 @@ inline void inverse_fft_lanes(__local cvec* x, __global const cfloat* twiddle) {
                 __local cvec* p = x + block + k;
                 cvec a1 = cvec_scale(p[span], w1), a3 = cvec_scale(p[3 * span], w1);
                 cvec y0 = cvec_add(p[0], a1), y1 = cvec_sub(p[0], a1);
-                cvec y2 = cvec_scale(cvec_add(p[2 * span], a3), w2), y3 = cvec_mul_i(cvec_scale(cvec_sub(p[2 * span], a3), w2));
+                cvec y2 = cvec_scale(cvec_add(p[2 * span], a3), w2);
+                cvec y3 = cvec_mul_i(cvec_scale(cvec_sub(p[2 * span], a3), w2));
                 p[0] = cvec_add(y0, y2);
                 p[span] = cvec_add(y1, y3);
                 p[2 * span] = cvec_sub(y0, y2);

@@ -10,8 +10,8 @@ __kernel void accumulate_foam(__global const cfloat* planes, __constant int* slo
                               const float spacing, const int spectral, const float2 range, const float decay,
                               const int2 modes, __global float* history0, __global float* history1) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), i = iy * WC_N + x;
-    real source = (1.0f - decay) * foam_source(jacobian_of(surface_tangents(planes, slots, iy, x, chop, spacing, spectral)),
-                                               range);
+    real jacobian = jacobian_of(surface_tangents(planes, slots, iy, x, chop, spacing, spectral));
+    real source = (1.0f - decay) * foam_source(jacobian, range);
     if (modes.x) vstore_real((modes.x == 1 ? decay * vload_real(0, history0 + i) : 0.0f) + source, 0, history0 + i);
     if (modes.y) vstore_real((modes.y == 1 ? decay * vload_real(0, history1 + i) : 0.0f) + source, 0, history1 + i);
 }

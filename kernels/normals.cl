@@ -47,9 +47,10 @@ inline tangents spectral_tangents(__global const cfloat* planes, __constant int*
 /* The displaced position at (ahead) minus at (behind), over rows and first x. */
 inline vec3 displaced_difference(__global const cfloat* planes, __constant int* slots, int row_ahead, int x_ahead,
                                  int row_behind, int x_behind, float chop) {
-    return vec3_of(chop * (field_at(planes, slots, 1, row_ahead, x_ahead) - field_at(planes, slots, 1, row_behind, x_behind)),
-                   chop * (field_at(planes, slots, 2, row_ahead, x_ahead) - field_at(planes, slots, 2, row_behind, x_behind)),
-                   field_at(planes, slots, 0, row_ahead, x_ahead) - field_at(planes, slots, 0, row_behind, x_behind));
+    real dx = field_at(planes, slots, 1, row_ahead, x_ahead) - field_at(planes, slots, 1, row_behind, x_behind);
+    real dy = field_at(planes, slots, 2, row_ahead, x_ahead) - field_at(planes, slots, 2, row_behind, x_behind);
+    real dh = field_at(planes, slots, 0, row_ahead, x_ahead) - field_at(planes, slots, 0, row_behind, x_behind);
+    return vec3_of(chop * dx, chop * dy, dh);
 }
 
 inline tangents difference_tangents(__global const cfloat* planes, __constant int* slots, int iy, int x, float chop,

@@ -46,7 +46,8 @@ inline void store3(__global float* out, int i, vec3 v, int as_half) {
 
 /* mix = (a_t, w0, w1): foam = a_t (w0 F0 + w1 F1) + (1 - a_t) s(J(t)). */
 __kernel void assemble_surface(__global const cfloat* planes, __constant int* slots, const float chop,
-                               const float spacing, const int spectral, const int outputs, const int as_half, const float2 range,
+                               const float spacing, const int spectral, const int outputs, const int as_half,
+                               const float2 range,
                                const float4 mix, __global const float* history0, __global const float* history1,
                                __global float* height, __global float* displacement, __global float* normal,
                                __global float* jacobian, __global float* foam) {
@@ -54,8 +55,8 @@ __kernel void assemble_surface(__global const cfloat* planes, __constant int* sl
     real h = field_at(planes, slots, 0, iy, x);
     if (outputs & WC_HEIGHT) store1(height, i, h, as_half);
     if (outputs & WC_DISPLACEMENT)
-        store3(displacement, i, vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h),
-               as_half);
+        store3(displacement, i,
+               vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h), as_half);
     if (!(outputs & (WC_NORMAL | WC_JACOBIAN | WC_FOAM))) return;
     tangents t = surface_tangents(planes, slots, iy, x, chop, spacing, spectral);
     if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t), as_half);

@@ -52,7 +52,8 @@ def column_batch(device: cl.Device, size: int, work_group: int) -> int:
     """Columns per work-group of the column pass: up to 8 (a 64-byte cache line of float2), as many
     as local memory (half of it) and the work-group size allow."""
     batch = 8
-    while batch > 1 and (batch * size * 8 > device.local_mem_size // 2 or batch * work_group > device.max_work_group_size):
+    while batch > 1 and (batch * size * 8 > device.local_mem_size // 2
+                         or batch * work_group > device.max_work_group_size):
         batch //= 2
     return batch
 
@@ -112,7 +113,8 @@ class OpenCLBackend:
         self.twiddle_g = rt.upload(twiddles(n))
         self.cascades = [_Cascade(rt, c, n, lanes) for c in plan.cascades]
         self.planes_g = rt.zeros(len(PAIRS) * n * n * 8)
-        self.outputs_g = {name: rt.zeros(4 * k * n * n) for name, k in CHANNELS.items()}
+        # where kernels write into host arrays, these only stand in for outputs not requested
+        self.outputs_g = {name: rt.zeros(4 if rt.shares_host_memory else 4 * k * n * n) for name, k in CHANNELS.items()}
         self._packings: dict[tuple[str, ...], tuple[Packing, cl.Buffer, cl.Buffer]] = {}
         self.decay = np.float32(FoamClock(self.settings.foam).decay_per_step)
         foam = self.settings.foam
