@@ -61,13 +61,18 @@ inline void store_transposed(__local const cvec* x, __global cfloat* out, int fi
 
 /* Global size N / WC_LANES: lanes are the columns x0 + l. In lane-group blocks (g = x0 / L):
    h0[((g N + ky) 4 + c) L + l] for c = (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))),
-   omega[(g N + ky) L + l]; transposed: (P, N, N), plane p in lane-group blocks of y. */
+   omega[(g N + ky) L + l]; transposed: (P, N, N), plane p in lane-group blocks of y.
+   Bit p of hermitian: plane p holds one real field, so its spectrum is Hermitian and its column
+   transforms obey G(-kx, y) = conj(G(kx, y)): only columns kx <= N / 2 are made, pass 2 mirrors. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const double* omega, const double t,
-                                       const float dk, const int planes_count, __constant float16* weights,
-                                       __global const cfloat* twiddle, __global cfloat* transposed) {
+                                       const float dk, const int planes_count, const int hermitian,
+                                       __constant float16* weights, __global const cfloat* twiddle,
+                                       __global cfloat* transposed) {
     __local cvec height[WC_N], line[WC_N];
     int x0 = get_global_id(0) * WC_LANES;
+    int wanted = x0 <= WC_N / 2 ? (1 << planes_count) - 1 : ((1 << planes_count) - 1) & ~hermitian;
+    if (!wanted) return;
     float lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
     real kx = vload_real(0, lane);
@@ -79,6 +84,7 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
                                     vload_dreal(0, omega + block + iy * WC_LANES), t);
     }
     for (int p = 0; p < planes_count; ++p) {
+        if (!((wanted >> p) & 1)) continue;
         float16 w = weights[p];
         for (int iy = 0; iy < WC_N; ++iy)
             line[bit_reversed(iy)] = packed_spectrum(w, multiplier_basis_at(kx, wave_number(iy, dk)), height[iy]);
@@ -87,31 +93,36 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     }
 }
 
-/* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx. */
-inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
-    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
+/* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx;
+   mirrored: a Hermitian plane, whose columns kx > N / 2 are conj(G(N - kx)). */
+inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle,
+                             int mirrored) {
+    for (int kx = 0; kx < WC_N; ++kx)
+        line[bit_reversed(kx)] = mirrored && kx > WC_N / 2 ? cvec_conj(load_lanes(block + (WC_N - kx) * WC_LANES))
+                                                           : load_lanes(block + kx * WC_LANES);
     inverse_fft_lanes(line, twiddle);
 }
 
 /* Global size (N / WC_LANES, P): lanes are the rows y0 + l, written to planes in natural order. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
-void inverse_fft_rows_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
+void inverse_fft_rows_lanes(__global const cfloat* transposed, const int hermitian, __global const cfloat* twiddle,
                             __global cfloat* planes) {
     __local cvec line[WC_N];
-    int y0 = get_global_id(0) * WC_LANES;
-    size_t plane = (size_t)get_global_id(1) * WC_N * WC_N;
-    transformed_rows(line, transposed + plane + (size_t)y0 * WC_N, twiddle);
+    int y0 = get_global_id(0) * WC_LANES, p = get_global_id(1);
+    size_t plane = (size_t)p * WC_N * WC_N;
+    transformed_rows(line, transposed + plane + (size_t)y0 * WC_N, twiddle, (hermitian >> p) & 1);
     store_transposed(line, planes + plane, y0, 0);
 }
 
-/* A height-only frame's last pass: plane 0 holds h alone (its real part), written straight to the
-   (N, N) height output as float32, or float16 rounded to nearest even when as_half. Global size N / L. */
+/* A height-only frame's last pass: plane 0 holds h alone (Hermitian), its real part written straight
+   to the (N, N) height output as float32, or float16 rounded to nearest even when as_half. Global
+   size N / L. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_rows_to_height_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
                                       __global float* height, const int as_half) {
     __local cvec line[WC_N];
     int y0 = get_global_id(0) * WC_LANES;
-    transformed_rows(line, transposed + (size_t)y0 * WC_N, twiddle);
+    transformed_rows(line, transposed + (size_t)y0 * WC_N, twiddle, 1);
     float re[WC_LANES];
     for (int j = 0; j < WC_N; ++j) {
         vstore_real(line[j].re, 0, re);

@@ -33,15 +33,17 @@ def test_plane_weights_give_the_packed_multiplier(pair):
                       -kx * ky * inv_k])
     w = Packing((pair,)).weights()[0]
     packed = np.tensordot(w[:8], basis, 1) + 1j * np.tensordot(w[8:], basis, 1)
-    a, b = pair
-    expected = spectral_multiplier(a, kx, ky) + 1j * spectral_multiplier(b, kx, ky)
+    a, *b = pair
+    expected = spectral_multiplier(a, kx, ky) + (1j * spectral_multiplier(b[0], kx, ky) if b else 0.0)
     assert np.allclose(packed, expected, atol=1e-6)
+    assert Packing((pair,)).hermitian() == int(len(pair) == 1)
 
 
-def test_two_fields_ride_each_complex_plane_in_fixed_pairs():
+def test_fields_ride_complex_planes_in_fixed_pairs_with_the_height_alone():
     packing = Packing.of(("h", "dx", "dy"))
-    assert packing.planes == 2
+    assert packing.planes == 2 and packing.hermitian() == 0b01
     slots = packing.slots().tolist()
-    assert slots[:4] == [0, 1, 2, 3] and set(slots[4:]) == {-1}
-    assert Packing.of(("dxx", "dyy", "dxy")).pairs == (("hy", "dxx"), ("dyy", "dxy"))
-    assert Packing.of(("h",)).planes == 1 and Packing.of(tuple(FIELDS)).planes == 4
+    assert slots[:3] == [0, 2, 3] and set(slots[3:]) == {-1}
+    assert Packing.of(("dxx", "dyy", "dxy")).pairs == (("dxx", "dyy"), ("dxy",))
+    assert Packing.of(("h",)).planes == 1 and Packing.of(tuple(FIELDS)).planes == 5
+    assert Packing.of(tuple(FIELDS)).hermitian() == 0b10001

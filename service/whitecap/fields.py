@@ -1,6 +1,8 @@
 """Which real spectral fields each output needs, and how they pair into complex transforms.
 
-Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md).
+Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md). A plane that
+holds one field alone has a Hermitian spectrum, which the lanes FFT transforms at about half cost
+(kernels/fft_lanes.cl): the height has a plane to itself, so that a height-only frame is the cheapest.
 Each multiplier is one of eight basis terms of k (kernels/evolve.cl, multiplier_basis), real or
 imaginary; a plane's complex multiplier M_A + i M_B is a weight pair over that basis.
 """
@@ -47,15 +49,15 @@ def required_fields(outputs: frozenset[str], normals: str, chop: float) -> tuple
     return tuple(name for name in FIELDS if name in need)
 
 
-# Fixed pairs, so that a field's bits never depend on what else a frame asked for.
-PAIRS = (("h", "dx"), ("dy", "hx"), ("hy", "dxx"), ("dyy", "dxy"))
+# Fixed planes, so that a field's bits never depend on what else a frame asked for.
+PAIRS: tuple[tuple[str, ...], ...] = (("h",), ("dx", "dy"), ("hx", "hy"), ("dxx", "dyy"), ("dxy",))
 
 
 @dataclass(frozen=True)
 class Packing:
-    """Fields packed two per complex plane: plane p holds pairs[p] as (real, imag)."""
+    """Fields packed one or two per complex plane: plane p holds pairs[p] as (real, imag)."""
 
-    pairs: tuple[tuple[str, str], ...]
+    pairs: tuple[tuple[str, ...], ...]
 
     @classmethod
     def of(cls, fields: tuple[str, ...]) -> "Packing":
@@ -66,16 +68,20 @@ class Packing:
     def planes(self) -> int:
         return len(self.pairs)
 
+    def hermitian(self) -> int:
+        """Bit p set where plane p holds one real field alone, so that its spectrum is Hermitian."""
+        return sum(1 << p for p, pair in enumerate(self.pairs) if len(pair) == 1)
+
     def weights(self) -> np.ndarray:
         """(planes, 16) float32: per plane, the real then the imaginary weights of M_A + i M_B over
         the basis (1, kx/k, ky/k, kx, ky, -kx^2/k, -ky^2/k, -kx ky/k) = the fields' codes."""
         table = np.zeros((max(self.planes, 1), 2, len(FIELDS)), np.float32)
-        for plane, (a, b) in enumerate(self.pairs):
+        for plane, (a, *b) in enumerate(self.pairs):
             table[plane, int(FIELDS[a] in IMAGINARY), FIELDS[a]] = 1.0  # M_A
-            if FIELDS[b] in IMAGINARY:
-                table[plane, 0, FIELDS[b]] = -1.0  # i (i m) = -m
-            else:
-                table[plane, 1, FIELDS[b]] = 1.0
+            if b and FIELDS[b[0]] in IMAGINARY:
+                table[plane, 0, FIELDS[b[0]]] = -1.0  # i (i m) = -m
+            elif b:
+                table[plane, 1, FIELDS[b[0]]] = 1.0
         return table.reshape(-1, 2 * len(FIELDS))
 
     def slots(self) -> np.ndarray:

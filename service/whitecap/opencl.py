@@ -141,14 +141,18 @@ class OpenCLBackend:
             c, q, n, record = self.cascades[cascade], self.runtime.queue, self.size, self.runtime.record
             evolve_args = (c.h0_g, c.omega_g, np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g)
             if self.strategy == "lanes":
-                groups = (n // LANES,)
-                record("fft pass 1 + evolve", self.first_pass(q, groups, (1,), *evolve_args, self.transposed_g))
+                groups, hermitian = (n // LANES,), packing.hermitian()
+                # Hermitian planes need only the columns kx <= N / 2 (fft_lanes.cl)
+                every = hermitian == (1 << packing.planes) - 1
+                columns = (min(n // 2 // LANES + 1, n // LANES),) if every else groups
+                record("fft pass 1 + evolve", self.first_pass(
+                    q, columns, (1,), *evolve_args[:5], np.int32(hermitian), *evolve_args[5:], self.transposed_g))
                 if height:
                     record("fft pass 2 + height", self.second_pass_to_height(
                         q, groups, (1,), self.transposed_g, self.twiddle_g, height[0], np.int32(height[1])))
                 else:
                     record("fft pass 2", self.second_pass(q, (*groups, packing.planes), (1, 1), self.transposed_g,
-                                                          self.twiddle_g, self.planes_g))
+                                                          np.int32(hermitian), self.twiddle_g, self.planes_g))
             else:
                 wg = self.work_group
                 record("fft pass 1 + evolve", self.first_pass(q, (wg, n), (wg, 1), *evolve_args, self.planes_g))
