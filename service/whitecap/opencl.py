@@ -139,14 +139,14 @@ class OpenCLBackend:
         packing, weights_g, slots_g = self._packing(required_fields(outputs, self.settings.normals, self.settings.chop))
         if packing.planes:
             c, q, n, record = self.cascades[cascade], self.runtime.queue, self.size, self.runtime.record
-            evolve_args = (c.h0_g, c.omega_g, np.float64(t), c.dk, np.int32(packing.planes), weights_g, self.twiddle_g)
+            spectrum = (c.h0_g, c.omega_g, np.float64(t), c.dk, np.int32(packing.planes))
             if self.strategy == "lanes":
                 groups, hermitian = (n // LANES,), packing.hermitian()
                 # Hermitian planes need only the columns kx <= N / 2 (fft_lanes.cl)
                 every = hermitian == (1 << packing.planes) - 1
                 columns = (min(n // 2 // LANES + 1, n // LANES),) if every else groups
-                record("fft pass 1 + evolve", self.first_pass(
-                    q, columns, (1,), *evolve_args[:5], np.int32(hermitian), *evolve_args[5:], self.transposed_g))
+                record("fft pass 1 + evolve", self.first_pass(q, columns, (1,), *spectrum, np.int32(hermitian),
+                                                              weights_g, self.twiddle_g, self.transposed_g))
                 if height:
                     record("fft pass 2 + height", self.second_pass_to_height(
                         q, groups, (1,), self.transposed_g, self.twiddle_g, height[0], np.int32(height[1])))
@@ -155,7 +155,8 @@ class OpenCLBackend:
                                                           np.int32(hermitian), self.twiddle_g, self.planes_g))
             else:
                 wg = self.work_group
-                record("fft pass 1 + evolve", self.first_pass(q, (wg, n), (wg, 1), *evolve_args, self.planes_g))
+                record("fft pass 1 + evolve", self.first_pass(q, (wg, n), (wg, 1), *spectrum, weights_g,
+                                                              self.twiddle_g, self.planes_g))
                 record("fft pass 2", self.second_pass(q, (n, wg, packing.planes), (self.column_batch, wg, 1),
                                                       self.planes_g, self.twiddle_g))
             self.launches += 2
@@ -170,9 +171,9 @@ class OpenCLBackend:
         n, q = self.size, self.runtime.queue
         rt, out = self.runtime, dict(self.outputs_g)
         result, mapped = {}, []
+        dtype = np.float16 if half else np.float32
         for name in outputs:
             shape = (n, n) if CHANNELS[name] == 1 else (n, n, CHANNELS[name])
-            dtype = np.float16 if half else np.float32
             if rt.shares_host_memory:
                 result[name], out[name] = rt.host_output(shape, dtype)
                 mapped.append(name)
@@ -210,8 +211,7 @@ class OpenCLBackend:
         slots_g = self._transform(cascade, t, frozenset({"jacobian"}))
         self.runtime.record("foam step", self.accumulate(
             self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
-            self.foam_range,
-            self.decay, cltypes.make_int2(*modes), *self.cascades[cascade].history_g,
+            self.foam_range, self.decay, cltypes.make_int2(*modes), *self.cascades[cascade].history_g,
         ))
         self.launches += 1
 
