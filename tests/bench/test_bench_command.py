@@ -24,7 +24,11 @@ def test_quick_run_finishes_in_under_a_minute_and_writes_its_files(tmp_path):
         assert title in done.stdout
     data = json.loads((tmp_path / "bench.json").read_text())
     results = data["results"]
-    assert [(t["fps"] or 0) > 0 for t in data["throughput"]] == [True] * 3, data["throughput"]  # bake, 1 and 8 subscribers
+    whitecap_rows = [t for t in data["throughput"] if not t["what"].startswith("Blender")]
+    assert [(t["fps"] or 0) > 0 for t in whitecap_rows] == [True] * 3, whitecap_rows  # bake, 1 and 8 subscribers
+    [blender] = [t for t in data["throughput"] if t["what"].startswith("Blender")]  # quick: 484² only
+    assert blender["what"].startswith("Blender bake 484²")
+    assert (blender["fps"] or 0) > 0 or blender["detail"].startswith("not available: bpy"), blender
     sizes = {r["case"]["size"] for r in results}
     assert sizes == {256, 512}
     implementations = {r["case"]["implementation"] for r in results}

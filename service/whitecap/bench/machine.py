@@ -9,7 +9,7 @@ from pathlib import Path
 
 from whitecap.runtime import DeviceInfo
 
-LIBRARIES = ("whitecap", "numpy", "pyopencl", "pocl-binary-distribution", "pyfftw", "pyvkfft", "matplotlib")
+LIBRARIES = ("whitecap", "numpy", "pyopencl", "pocl-binary-distribution", "pyfftw", "pyvkfft", "matplotlib", "bpy")
 
 
 @dataclass(frozen=True)

@@ -3,13 +3,15 @@
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
+from pydantic import ValidationError
+
 from whitecap.bench.errors import Errors, resolution_errors, same_grid_errors
 from whitecap.bench.grid import OUTPUT_SETS, REFERENCE, WHITECAP_GROUPS, Case, Grid
 from whitecap.bench.oceans import Oceans
 from whitecap.bench.peers import Peer
 from whitecap.bench.references import ERROR_OUTPUTS, References
 from whitecap.bench.timing import Budget, Timing, measure
-from whitecap.config import OceanConfig
+from whitecap.config import OceanConfig, describe_validation_error
 from whitecap.ocean import Frame
 from whitecap.plan import CascadePlan
 
@@ -105,5 +107,7 @@ def _errors(references: References, case: Case, frame: Frame) -> tuple[Errors, E
 
 
 def one_line(error: BaseException) -> str:
+    if isinstance(error, ValidationError):
+        return describe_validation_error(error)
     text = str(error).strip().splitlines()
     return f"{type(error).__name__}: {text[0]}" if text else type(error).__name__

@@ -1,5 +1,5 @@
 """Issue 7's performance targets, each judged from numbers of the same run (ratios, not constants
-measured elsewhere, except Blender's bake, which cannot run here)."""
+measured elsewhere; Blender's bake too, where bpy is installed, else issue 7's own measurement)."""
 
 from dataclasses import dataclass
 
@@ -9,7 +9,7 @@ from whitecap.bench.run import Result
 from whitecap.bench.table import Table, error_cell, ms
 
 FFTW_PEER = f"pyfftw complex64 x{FFTW_THREADS}"
-BLENDER_BAKE_S = 0.121  # Blender's Ocean bake, s per frame at 484² on this kind of machine (issue 7)
+ISSUE_BLENDER_BAKE_S = 0.121  # Blender's Ocean bake, s per frame at 484² on a 2-vCPU Zen1 (issue 7)
 FLOAT32_HEIGHT_ERROR = 1e-6  # of sigma_h
 
 
@@ -49,12 +49,14 @@ def _time(name: str, result: Result | None, limit_ms: float) -> Target:
     return Target(name, f"{ms(result.timing.median_ms)} ms", f"≤ {limit_ms} ms", result.timing.median_ms <= limit_ms)
 
 
-def device_targets(results: list[Result], device: str, bake_fps: float | None) -> list[Target]:
+def device_targets(results: list[Result], device: str, bake_fps: float | None,
+                   blender_fps: float | None = None) -> list[Target]:
+    """blender_fps: Blender's bake measured in this run at 484²; None takes issue 7's number."""
     frame = {n: find(results, WHITECAP, device, n) for n in (256, 512, 1024)}
     errors = [r.errors.height for r in results
               if r.case.implementation == WHITECAP and r.case.device == device and r.errors.height is not None]
     worst = max(errors) if errors else None
-    blender_fps = 1.0 / BLENDER_BAKE_S
+    blender_fps = blender_fps or 1.0 / ISSUE_BLENDER_BAKE_S
     bake = Target("bake 512², all outputs, half EXR ≥ 10× Blender's fps (484²)",
                   "-" if bake_fps is None else f"{bake_fps:.1f} fps = {bake_fps / blender_fps:.1f}× Blender",
                   f"≥ {10 * blender_fps:.1f} fps", None if bake_fps is None else bake_fps >= 10 * blender_fps)
@@ -70,9 +72,13 @@ def device_targets(results: list[Result], device: str, bake_fps: float | None) -
     ]
 
 
-def targets_table(results: list[Result], devices: tuple[str, ...], bake_fps: float | None) -> Table:
-    rows = tuple((device, *t.row()) for device in devices for t in device_targets(results, device, bake_fps))
-    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.",
-             f"Blender: {BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484² (issue 7's measurement; bpy is not run here).")
+def targets_table(results: list[Result], devices: tuple[str, ...], bake_fps: float | None,
+                  blender_fps: float | None = None) -> Table:
+    rows = tuple((device, *t.row()) for device in devices
+                 for t in device_targets(results, device, bake_fps, blender_fps))
+    blender = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², measured in this run (bpy)." if blender_fps
+               else f"Blender: {ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², issue 7's measurement "
+                    "(bpy is not installed here).")
+    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.", blender)
     return Table("Issue 7 targets (ratios within this run)", ("device", "target", "measured", "limit", "verdict"),
                  rows, notes)

@@ -1,5 +1,6 @@
-"""Frames per second end to end: `whitecap bake` to half-float EXR, and `whitecap serve` to 1 and 8
-WebSocket subscribers, each measured through its public entry point when that part is installed."""
+"""Frames per second end to end: `whitecap bake` to half-float EXR, Blender's Ocean bake beside it
+(whitecap.bench.blender), and `whitecap serve` to 1 and 8 WebSocket subscribers, each measured
+through its public entry point when that part is installed."""
 
 import importlib.util
 import tempfile
@@ -8,6 +9,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from whitecap.bench.blender import TARGET_SIZE, blender_bakes
 from whitecap.bench.references import settings_at
 from whitecap.bench.run import Plan, one_line
 from whitecap.bench.table import Table, ms
@@ -37,6 +39,13 @@ def bake_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
     return None
 
 
+def blender_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
+    for row in rows:
+        if row.what.startswith(f"Blender bake {TARGET_SIZE}²") and row.fps is not None:
+            return row.fps
+    return None
+
+
 def _missing(module: str) -> str | None:
     try:
         found = importlib.util.find_spec(module)
@@ -51,9 +60,14 @@ def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Thro
         progress(f"bake throughput on {device}")
         for compression in BAKE_COMPRESSIONS[:1] if plan.quick else BAKE_COMPRESSIONS:
             rows.append(bake_throughput(plan.config, device, frames=6 if plan.quick else 20, compression=compression))
+        if not plan.quick:
+            rows.append(codec_throughput(plan.config, device, compression="zip"))
         for count in SUBSCRIBERS:
             progress(f"service throughput on {device}, {count} subscribers")
             rows.append(service_throughput(plan.config, device, count, seconds=2.0 if plan.quick else 8.0))
+    progress("Blender's Ocean bake")
+    rows += [Throughput(f"Blender bake {b.size}², disp + normal + foam, half EXR (zip)", "cpu", b.fps, b.detail)
+             for b in blender_bakes(plan.quick)]
     return rows
 
 
@@ -90,6 +104,44 @@ def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = B
     fps = 2 * frames / (long - short)
     return Throughput(what, device, fps, f"{1e3 / fps:.1f} ms/frame marginal; {3 * frames} frames in {long:.2f} s "
                                          f"end to end ({3 * frames / long:.1f} fps)")
+
+
+def codec_throughput(config: OceanConfig, device: str, compression: str, size: int = BAKE_SIZE,
+                     repeats: int = 15) -> Throughput:
+    """The bake's ceiling set by the EXR codec alone: one baked frame's file encoded again and again
+    on OpenEXR's thread pool (median), with no compute and no disk."""
+    what = f"EXR encode only, {size}², all outputs, half ({compression})"
+    if reason := _missing("whitecap.bake"):
+        return Throughput(what, device, None, reason)
+    import OpenEXR
+
+    from whitecap import __version__
+    from whitecap.bake import BakeOptions
+    from whitecap.bake.exr import encode
+    from whitecap.bake.layout import frame_images
+    from whitecap.bake.options import BakeJob
+    from whitecap.bake.worker import FrameBaker
+
+    try:
+        options = BakeOptions(frames=1, fps=60.0, outputs=OUTPUTS, precision="half", compression=compression)
+        with tempfile.TemporaryDirectory(prefix="whitecap-bench-codec-") as folder:
+            baker = FrameBaker(BakeJob.of(bake_config(config, size), options, folder, device))
+            try:
+                frame = baker.ocean.frame(options.time(0), options.outputs, index=0, half=True)
+            finally:
+                baker.close()
+        [image] = frame_images(frame, options, baker.parameters, __version__)
+        seconds = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            data = encode(image, "half", compression)
+            seconds.append(time.perf_counter() - start)
+    except Exception as error:
+        return Throughput(what, device, None, f"failed: {one_line(error)}")
+    median = sorted(seconds)[len(seconds) // 2]
+    return Throughput(what, device, 1.0 / median,
+                      f"{ms(1e3 * median)} ms per file ({len(data) / 1e6:.2f} MB) on OpenEXR's "
+                      f"{OpenEXR.global_thread_count()} threads: no bake with this codec runs faster here")
 
 
 def service_throughput(config: OceanConfig, device: str, subscribers: int, seconds: float,

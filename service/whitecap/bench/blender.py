@@ -1,0 +1,99 @@
+"""Blender's own Ocean bake, timed on this machine when `bpy` (Blender as a Python module) is installed.
+
+Blender bakes the ocean modifier's cache (disp, normal and foam RGBA, half-float ZIP EXR) on a job
+thread. The bake runs in a child process (bpy is large and owns process-wide state), and the rate is
+taken from the files' modification times, so Blender's start-up and its first frame cancel just as
+the marginal rate of whitecap's own bake does. The grid of Blender's ocean is resolution² samples,
+so 512² itself cannot be asked for: the bench bakes the grids on either side, 22² = 484 and 23² = 529.
+"""
+
+import importlib.util
+import json
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+
+RESOLUTIONS = (22, 23)  # Blender's grid is resolution² per side: 484 and 529 bracket 512
+TARGET_SIZE = 484  # issue 7 compares with Blender at 484²: the faster of the two, so the stricter target
+FRAMES = {True: 12, False: 40}  # by quick
+TIMEOUT_S = 600
+
+# Runs in the child: argv = folder, resolution, frames. Prints one JSON line, then leaves at once
+# (Blender's own shutdown is slow and has nothing to save).
+_SCRIPT = r"""
+import glob, json, os, sys, time
+import bpy
+folder, resolution, frames = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.mesh.primitive_plane_add()
+plane = bpy.context.active_object
+ocean = plane.modifiers.new("Ocean", "OCEAN")
+ocean.resolution, ocean.use_normals, ocean.use_foam = resolution, True, True
+ocean.frame_start, ocean.frame_end, ocean.filepath = 1, frames, folder
+with bpy.context.temp_override(object=plane, active_object=plane):
+    bpy.ops.object.ocean_bake(modifier="Ocean")
+pattern = os.path.join(folder, "foam_*.exr")
+deadline = time.monotonic() + float(sys.argv[4])
+while len(glob.glob(pattern)) < frames and time.monotonic() < deadline:
+    time.sleep(0.02)  # the bake's job thread has no completion hook outside Blender's event loop
+done = sorted(glob.glob(pattern))
+# foam is a frame's last file; the newest one may still be being written, so it is left out
+stamps = [os.stat(p).st_mtime_ns for p in done[:-1]]
+print(json.dumps({"version": bpy.app.version_string, "threads": bpy.context.scene.render.threads,
+                  "files": len(done), "stamps_ns": stamps}), flush=True)
+os._exit(0)
+"""
+
+
+@dataclass(frozen=True)
+class BlenderBake:
+    size: int  # samples per side
+    fps: float | None  # None: not measured
+    detail: str
+
+
+def blender_installed() -> bool:
+    try:
+        return importlib.util.find_spec("bpy") is not None
+    except (ImportError, ValueError):
+        return False
+
+
+def blender_bakes(quick: bool) -> list[BlenderBake]:
+    """Both grids beside 512²; a quick run only the one the target is judged by."""
+    resolutions = [r for r in RESOLUTIONS if r * r == TARGET_SIZE] if quick else RESOLUTIONS
+    return [blender_bake(r, FRAMES[quick]) for r in resolutions]
+
+
+def blender_bake(resolution: int, frames: int) -> BlenderBake:
+    size = resolution * resolution
+    if not blender_installed():
+        return BlenderBake(size, None, "not available: bpy is not installed here (pip install bpy)")
+    with tempfile.TemporaryDirectory(prefix="whitecap-bench-blender-") as folder:
+        try:
+            run = subprocess.run([sys.executable, "-c", _SCRIPT, folder, str(resolution), str(frames), str(TIMEOUT_S)],
+                                 capture_output=True, text=True, timeout=TIMEOUT_S + 60)
+        except subprocess.TimeoutExpired:
+            return BlenderBake(size, None, f"failed: no result in {TIMEOUT_S + 60} s")
+    report = _report(run.stdout)
+    if run.returncode != 0 or report is None:
+        last = (run.stderr.strip().splitlines() or [f"exit status {run.returncode}"])[-1]
+        return BlenderBake(size, None, f"failed: {last}")
+    stamps = report["stamps_ns"]
+    if len(stamps) < 3 or stamps[-1] <= stamps[0]:
+        return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked")
+    fps = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
+    return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, {report['threads']} threads, "
+                                  f"disp + normal + foam RGBA half ZIP; {1e3 / fps:.1f} ms/frame over "
+                                  f"{len(stamps)} frames")
+
+
+def _report(stdout: str) -> dict | None:
+    for line in reversed(stdout.splitlines()):
+        if line.startswith("{"):
+            try:
+                return json.loads(line)
+            except json.JSONDecodeError:
+                return None
+    return None

@@ -1,0 +1,30 @@
+"""Blender's own Ocean bake beside whitecap's: timed where bpy is installed, else the row says why, and
+the target falls back to issue 7's number, saying so."""
+
+from whitecap.bench.blender import blender_bake, blender_installed
+from whitecap.bench.targets import ISSUE_BLENDER_BAKE_S, device_targets, targets_table
+
+
+def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not():
+    bake = blender_bake(resolution=8, frames=6)
+    assert bake.size == 64
+    if blender_installed():
+        assert bake.fps is not None and bake.fps > 0, bake.detail
+        assert bake.detail.startswith("Blender ") and "half ZIP" in bake.detail
+    else:
+        assert bake.fps is None and bake.detail == "not available: bpy is not installed here (pip install bpy)"
+
+
+def test_the_bake_target_is_judged_against_the_blender_rate_it_is_given():
+    measured_blender = 40.0
+    [bake] = [t for t in device_targets([], "cpu", bake_fps=300.0, blender_fps=measured_blender) if "bake" in t.name]
+    assert bake.met is False and bake.limit == "≥ 400.0 fps" and "7.5× Blender" in bake.measured
+    [bake] = [t for t in device_targets([], "cpu", bake_fps=300.0, blender_fps=None) if "bake" in t.name]
+    assert bake.limit == f"≥ {10 / ISSUE_BLENDER_BAKE_S:.1f} fps" and bake.met is (300.0 >= 10 / ISSUE_BLENDER_BAKE_S)
+
+
+def test_the_targets_table_says_where_blenders_number_came_from():
+    measured = targets_table([], ("cpu",), bake_fps=None, blender_fps=10.0)
+    assert "100 ms per frame at 484², measured in this run (bpy)" in measured.notes[-1]
+    fallback = targets_table([], ("cpu",), bake_fps=None, blender_fps=None)
+    assert "issue 7's measurement" in fallback.notes[-1] and "bpy is not installed" in fallback.notes[-1]
