@@ -5,7 +5,7 @@
    Everything a work-item reads lies in one contiguous block ("lane-group blocks": [group][line
    position][lane]), which keeps its pages few: reading a column strip of rows N apart would touch
    a page per row and miss the TLB at N >= 1024.
-   Compile-time: WC_N (a power of two, >= WC_LANES), WC_LOG2N, WC_LANES (8). */
+   Compile-time: WC_N (a power of two, >= 2 WC_LANES), WC_LOG2N, WC_LANES (8). */
 #include "complex.h"
 
 inline int bit_reversed(int i) {
@@ -93,45 +93,76 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     }
 }
 
-/* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx;
-   mirrored: a Hermitian plane, whose columns kx > N / 2 are conj(G(N - kx)). */
-inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle,
-                             int mirrored) {
-    for (int kx = 0; kx < WC_N; ++kx)
-        line[bit_reversed(kx)] = mirrored && kx > WC_N / 2 ? cvec_conj(load_lanes(block + (WC_N - kx) * WC_LANES))
-                                                           : load_lanes(block + kx * WC_LANES);
+/* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx. */
+inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
+    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
     inverse_fft_lanes(line, twiddle);
 }
 
-/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, written to planes in natural order. */
+/* Rows y0 ... y0 + 2L - 1 of a Hermitian plane (two lane-group blocks, a then b), two rows per lane:
+   each row's transform is real, so Z = G_a + i G_b transforms to (row a) + i (row b), one line for
+   two. Its columns kx > N / 2 are conj(G(N - kx)). */
+inline void transformed_row_pairs(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
+    __global const cfloat* next = block + WC_N * WC_LANES;
+    for (int kx = 0; kx < WC_N; ++kx) {
+        int mirrored = kx > WC_N / 2, from = (mirrored ? WC_N - kx : kx) * WC_LANES;
+        cvec a = load_lanes(block + from), b = load_lanes(next + from);
+        real sign = mirrored ? -1.0f : 1.0f;
+        line[bit_reversed(kx)] = cvec_of(a.re - sign * b.im, sign * a.im + b.re);
+    }
+    inverse_fft_lanes(line, twiddle);
+}
+
+/* Element (y, j) of a real field: plane[y N + j] = (v, 0), or height[y N + j] = v (float32, or float16
+   rounded to nearest even when as_half). */
+inline void store_real(__global void* out, int complex_plane, size_t i, float v, int as_half) {
+    if (complex_plane)
+        ((__global cfloat*)out)[i] = (cfloat)(v, 0.0f);
+    else if (as_half)
+        vstore_half_rte(v, i, (__global half*)out);
+    else
+        ((__global float*)out)[i] = v;
+}
+
+/* The transformed row pairs to rows y0 + l (real parts), then to rows y0 + L + l (imaginary parts):
+   L rows at a time, since 2L rows a power of two apart would compete for the same cache sets. */
+inline void store_row_pairs(__local const cvec* x, __global void* out, int y0, int complex_plane, int as_half) {
+    float v[WC_LANES];
+    for (int part = 0; part < 2; ++part)
+        for (int j = 0; j < WC_N; ++j) {
+            vstore_real(part ? x[j].im : x[j].re, 0, v);
+            for (int l = 0; l < WC_LANES; ++l)
+                store_real(out, complex_plane, (size_t)(y0 + part * WC_LANES + l) * WC_N + j, v[l], as_half);
+        }
+}
+
+/* Global size (N / WC_LANES, P): lanes are the rows y0 + l, written to planes in natural order. A
+   Hermitian plane takes two blocks of rows per work-item, so half of its work-items have none. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_rows_lanes(__global const cfloat* transposed, const int hermitian, __global const cfloat* twiddle,
                             __global cfloat* planes) {
     __local cvec line[WC_N];
-    int y0 = get_global_id(0) * WC_LANES, p = get_global_id(1);
+    int g = get_global_id(0), p = get_global_id(1);
     size_t plane = (size_t)p * WC_N * WC_N;
-    transformed_rows(line, transposed + plane + (size_t)y0 * WC_N, twiddle, (hermitian >> p) & 1);
-    store_transposed(line, planes + plane, y0, 0);
+    if ((hermitian >> p) & 1) {
+        int y0 = 2 * g * WC_LANES;
+        if (y0 >= WC_N) return;
+        transformed_row_pairs(line, transposed + plane + (size_t)y0 * WC_N, twiddle);
+        store_row_pairs(line, planes + plane, y0, 1, 0);
+    } else {
+        int y0 = g * WC_LANES;
+        transformed_rows(line, transposed + plane + (size_t)y0 * WC_N, twiddle);
+        store_transposed(line, planes + plane, y0, 0);
+    }
 }
 
-/* A height-only frame's last pass: plane 0 holds h alone (Hermitian), its real part written straight
-   to the (N, N) height output as float32, or float16 rounded to nearest even when as_half. Global
-   size N / L. */
+/* A height-only frame's last pass: plane 0 holds h alone (Hermitian), transformed exactly as in
+   inverse_fft_rows_lanes and written straight to the (N, N) height output. Global size N / 2L. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
 void inverse_fft_rows_to_height_lanes(__global const cfloat* transposed, __global const cfloat* twiddle,
                                       __global float* height, const int as_half) {
     __local cvec line[WC_N];
-    int y0 = get_global_id(0) * WC_LANES;
-    transformed_rows(line, transposed + (size_t)y0 * WC_N, twiddle, 1);
-    float re[WC_LANES];
-    for (int j = 0; j < WC_N; ++j) {
-        vstore_real(line[j].re, 0, re);
-        for (int l = 0; l < WC_LANES; ++l) {
-            size_t i = (size_t)(y0 + l) * WC_N + j;
-            if (as_half)
-                vstore_half_rte(re[l], i, (__global half*)height);
-            else
-                height[i] = re[l];
-        }
-    }
+    int y0 = 2 * get_global_id(0) * WC_LANES;
+    transformed_row_pairs(line, transposed + (size_t)y0 * WC_N, twiddle);
+    store_row_pairs(line, height, y0, 0, as_half);
 }

@@ -149,7 +149,7 @@ class OpenCLBackend:
                                                               weights_g, self.twiddle_g, self.transposed_g))
                 if height:
                     record("fft pass 2 + height", self.second_pass_to_height(
-                        q, groups, (1,), self.transposed_g, self.twiddle_g, height[0], np.int32(height[1])))
+                        q, (n // LANES // 2,), (1,), self.transposed_g, self.twiddle_g, height[0], np.int32(height[1])))
                 else:
                     record("fft pass 2", self.second_pass(q, (*groups, packing.planes), (1, 1), self.transposed_g,
                                                           np.int32(hermitian), self.twiddle_g, self.planes_g))
