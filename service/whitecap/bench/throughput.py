@@ -3,6 +3,7 @@
 through its public entry point when that part is installed."""
 
 import importlib.util
+import os
 import tempfile
 import time
 from collections.abc import Callable
@@ -109,7 +110,8 @@ def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = B
 def codec_throughput(config: OceanConfig, device: str, compression: str, size: int = BAKE_SIZE,
                      repeats: int = 15) -> Throughput:
     """The bake's ceiling set by the EXR codec alone: one baked frame's file encoded again and again
-    on OpenEXR's thread pool (median), with no compute and no disk."""
+    on OpenEXR's thread pool, no compute, no disk. The CPU time an encode costs (every thread of the
+    process, median) bounds any bake with this codec to cores / that time, however it overlaps work."""
     what = f"EXR encode only, {size}², all outputs, half ({compression})"
     if reason := _missing("whitecap.bake"):
         return Throughput(what, device, None, reason)
@@ -131,17 +133,20 @@ def codec_throughput(config: OceanConfig, device: str, compression: str, size: i
             finally:
                 baker.close()
         [image] = frame_images(frame, options, baker.parameters, __version__)
-        seconds = []
+        cpu, wall = [], []
         for _ in range(repeats):
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             data = encode(image, "half", compression)
-            seconds.append(time.perf_counter() - start)
+            cpu.append(time.process_time() - start_cpu)
+            wall.append(time.perf_counter() - start)
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
-    median = sorted(seconds)[len(seconds) // 2]
-    return Throughput(what, device, 1.0 / median,
-                      f"{ms(1e3 * median)} ms per file ({len(data) / 1e6:.2f} MB) on OpenEXR's "
-                      f"{OpenEXR.global_thread_count()} threads: no bake with this codec runs faster here")
+    cores = len(os.sched_getaffinity(0))
+    cpu_s, wall_s = sorted(cpu)[len(cpu) // 2], sorted(wall)[len(wall) // 2]
+    return Throughput(what, device, cores / cpu_s,
+                      f"{ms(1e3 * cpu_s)} ms of CPU per file ({len(data) / 1e6:.2f} MB), so at most this many "
+                      f"frames/s on {cores} cores; {ms(1e3 * wall_s)} ms wall on OpenEXR's "
+                      f"{OpenEXR.global_thread_count()} threads")
 
 
 def service_throughput(config: OceanConfig, device: str, subscribers: int, seconds: float,
