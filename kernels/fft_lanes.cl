@@ -45,17 +45,27 @@ inline void inverse_fft_lanes(__local cvec* x, __global const cfloat* twiddle) {
     }
 }
 
+/* 8 x 8 transposes in registers, so that a work-item writes whole 64-byte lines: lane l of
+   v[0] ... v[7] is element l of the line. */
+#define WC_EACH_LANE(M) M(0) M(1) M(2) M(3) M(4) M(5) M(6) M(7)
+#define WC_ACROSS(v, l) ((v)[0].s##l, (v)[1].s##l, (v)[2].s##l, (v)[3].s##l, (v)[4].s##l, (v)[5].s##l, (v)[6].s##l, \
+                         (v)[7].s##l)
+#define WC_INTERLEAVE (uint16)(0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15)
+
 /* Lane l of x[j] to element (first + l, j) of an N x N plane: in natural order, out[(first + l) N + j],
    or in lane-group blocks, out[((j / L) N + first + l) L + j % L], so that lanes of the next pass
-   (consecutive j) are consecutive. */
+   (consecutive j) are consecutive. Either way lane l of x[j0 ... j0 + 7] is 8 consecutive complex
+   numbers, one line. */
 inline void store_transposed(__local const cvec* x, __global cfloat* out, int first, int blocks) {
-    float re[WC_LANES], im[WC_LANES];
     size_t stride = blocks ? WC_LANES : WC_N;
-    for (int j = 0; j < WC_N; ++j) {
-        vstore_real(x[j].re, 0, re);
-        vstore_real(x[j].im, 0, im);
-        __global cfloat* to = out + (blocks ? (size_t)(j / WC_LANES) * WC_N * WC_LANES + j % WC_LANES : j);
-        for (int l = 0; l < WC_LANES; ++l) to[(first + l) * stride] = (cfloat)(re[l], im[l]);
+    for (int j0 = 0; j0 < WC_N; j0 += WC_LANES) {
+        ulong8 z[WC_LANES]; /* (re, im) of the lanes of x[j0 + i], each pair as 64 bits */
+        for (int i = 0; i < WC_LANES; ++i) z[i] = as_ulong8(shuffle2(x[j0 + i].re, x[j0 + i].im, WC_INTERLEAVE));
+        __global ulong* to = (__global ulong*)(out + (blocks ? (size_t)(j0 / WC_LANES) * WC_N * WC_LANES : j0)
+                                               + first * stride);
+#define WC_STORE_LANE(l) vstore8((ulong8)WC_ACROSS(z, l), 0, to + (l) * stride);
+        WC_EACH_LANE(WC_STORE_LANE)
+#undef WC_STORE_LANE
     }
 }
 
@@ -113,26 +123,28 @@ inline void transformed_row_pairs(__local cvec* line, __global const cfloat* blo
     inverse_fft_lanes(line, twiddle);
 }
 
-/* Element (y, j) of a real field: plane[y N + j] = (v, 0), or height[y N + j] = v (float32, or float16
-   rounded to nearest even when as_half). */
-inline void store_real(__global void* out, int complex_plane, size_t i, float v, int as_half) {
-    if (complex_plane)
-        ((__global cfloat*)out)[i] = (cfloat)(v, 0.0f);
-    else if (as_half)
-        vstore_half_rte(v, i, (__global half*)out);
-    else
-        ((__global float*)out)[i] = v;
-}
-
-/* The transformed row pairs to rows y0 + l (real parts), then to rows y0 + L + l (imaginary parts):
-   L rows at a time, since 2L rows a power of two apart would compete for the same cache sets. */
+/* The transformed row pairs to rows y0 + l (real parts), then to rows y0 + L + l (imaginary parts),
+   L rows at a time (2L rows a power of two apart would compete for the same cache sets): into a
+   plane as (v, 0), or as a real field, float32, or float16 rounded to nearest even when as_half. */
 inline void store_row_pairs(__local const cvec* x, __global void* out, int y0, int complex_plane, int as_half) {
-    float v[WC_LANES];
     for (int part = 0; part < 2; ++part)
-        for (int j = 0; j < WC_N; ++j) {
-            vstore_real(part ? x[j].im : x[j].re, 0, v);
-            for (int l = 0; l < WC_LANES; ++l)
-                store_real(out, complex_plane, (size_t)(y0 + part * WC_LANES + l) * WC_N + j, v[l], as_half);
+        for (int j0 = 0; j0 < WC_N; j0 += WC_LANES) {
+            float8 v[WC_LANES];
+            for (int i = 0; i < WC_LANES; ++i) v[i] = part ? x[j0 + i].im : x[j0 + i].re;
+            size_t at = (size_t)(y0 + part * WC_LANES) * WC_N + j0; /* element (row, j0) of lane 0 */
+#define WC_STORE_LANE(l)                                                                                 \
+    {                                                                                                    \
+        float8 row = (float8)WC_ACROSS(v, l);                                                            \
+        size_t i = at + (l) * WC_N;                                                                      \
+        if (complex_plane)                                                                               \
+            vstore16(shuffle2(row, (float8)(0.0f), WC_INTERLEAVE), 0, (__global float*)out + 2 * i);     \
+        else if (as_half)                                                                                \
+            vstore_half8_rte(row, 0, (__global half*)out + i);                                           \
+        else                                                                                             \
+            vstore8(row, 0, (__global float*)out + i);                                                   \
+    }
+            WC_EACH_LANE(WC_STORE_LANE)
+#undef WC_STORE_LANE
         }
 }
 
