@@ -8,6 +8,10 @@
    Compile-time: WC_N (a power of two, >= 2 WC_LANES), WC_LOG2N, WC_LANES (8). */
 #include "complex.h"
 
+#if WC_LANES != 8
+#error "fft_lanes.cl is written for 8 lanes (float8 lines, 8 x 8 transposes)"
+#endif
+
 inline int bit_reversed(int i) {
     int r = 0;
     for (int b = 0; b < WC_LOG2N; ++b, i >>= 1) r = (r << 1) | (i & 1);
