@@ -1,7 +1,7 @@
 """Blender's own Ocean bake beside whitecap's: timed where bpy is installed, else the row says why, and
 the target falls back to issue 7's number, saying so."""
 
-from whitecap.bench.blender import blender_bake, blender_installed
+from whitecap.bench.blender import INSTALL, blender_bake, blender_installed
 from whitecap.bench.targets import ISSUE_BLENDER_BAKE_S, device_targets, targets_table
 
 
@@ -12,7 +12,7 @@ def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not()
         assert bake.fps is not None and bake.fps > 0, bake.detail
         assert bake.detail.startswith("Blender ") and "half ZIP" in bake.detail
     else:
-        assert bake.fps is None and bake.detail == "not available: bpy is not installed here (pip install bpy)"
+        assert bake.fps is None and bake.detail == f"not available: bpy is not installed here ({INSTALL})"
 
 
 def test_the_bake_target_is_judged_against_the_blender_rate_it_is_given():
@@ -26,5 +26,8 @@ def test_the_bake_target_is_judged_against_the_blender_rate_it_is_given():
 def test_the_targets_table_says_where_blenders_number_came_from():
     measured = targets_table([], ("cpu",), bake_fps=None, blender_fps=10.0)
     assert "100 ms per frame at 484², measured in this run (bpy)" in measured.notes[-1]
-    fallback = targets_table([], ("cpu",), bake_fps=None, blender_fps=None)
-    assert "issue 7's measurement" in fallback.notes[-1] and "bpy is not installed" in fallback.notes[-1]
+    failed = targets_table([], ("cpu",), bake_fps=None, blender_fps=None, blender_unmeasured="failed: 3 of 40 frames")
+    issue_ms = f"{ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms"
+    assert f"{issue_ms} per frame at 484², issue 7's measurement (this run: failed: 3 of 40 frames)" in failed.notes[-1]
+    not_run = targets_table([], ("cpu",), bake_fps=None, blender_fps=None)
+    assert "(this run: no throughput rows)" in not_run.notes[-1]

@@ -14,13 +14,16 @@ import sys
 import tempfile
 from dataclasses import dataclass
 
+STALL_S = 30.0  # the child gives up once no frame has been finished for this long
 RESOLUTIONS = (22, 23)  # Blender's grid is resolution² per side: 484 and 529 bracket 512
 TARGET_SIZE = 484  # issue 7 compares with Blender at 484²: the faster of the two, so the stricter target
 FRAMES = {True: 12, False: 40}  # by quick
 TIMEOUT_S = 600
+INSTALL = "pip install 'whitecap[blender]'"
 
-# Runs in the child: argv = folder, resolution, frames. Prints one JSON line, then leaves at once
-# (Blender's own shutdown is slow and has nothing to save).
+# Runs in the child: argv = folder, resolution, frames, stall seconds. Prints one JSON line, then
+# leaves at once (Blender's own shutdown is slow and has nothing to save). Blender writes a frame's
+# disp, foam, then normal file: a normal file marks a frame as done but for its last bytes.
 _SCRIPT = r"""
 import glob, json, os, sys, time
 import bpy
@@ -33,15 +36,16 @@ ocean.resolution, ocean.use_normals, ocean.use_foam = resolution, True, True
 ocean.frame_start, ocean.frame_end, ocean.filepath = 1, frames, folder
 with bpy.context.temp_override(object=plane, active_object=plane):
     bpy.ops.object.ocean_bake(modifier="Ocean")
-pattern = os.path.join(folder, "foam_*.exr")
-deadline = time.monotonic() + float(sys.argv[4])
-while len(glob.glob(pattern)) < frames and time.monotonic() < deadline:
+pattern = os.path.join(folder, "normal_*.exr")
+stall, count, progress = float(sys.argv[4]), 0, time.monotonic()
+while count < frames and time.monotonic() - progress < stall:
     time.sleep(0.02)  # the bake's job thread has no completion hook outside Blender's event loop
+    if len(glob.glob(pattern)) > count:
+        count, progress = len(glob.glob(pattern)), time.monotonic()
 done = sorted(glob.glob(pattern))
-# foam is a frame's last file; the newest one may still be being written, so it is left out
+# the newest file may still be being written, so its time is left out
 stamps = [os.stat(p).st_mtime_ns for p in done[:-1]]
-print(json.dumps({"version": bpy.app.version_string, "threads": bpy.context.scene.render.threads,
-                  "files": len(done), "stamps_ns": stamps}), flush=True)
+print(json.dumps({"version": bpy.app.version_string, "files": len(done), "stamps_ns": stamps}), flush=True)
 os._exit(0)
 """
 
@@ -69,24 +73,25 @@ def blender_bakes(quick: bool) -> list[BlenderBake]:
 def blender_bake(resolution: int, frames: int) -> BlenderBake:
     size = resolution * resolution
     if not blender_installed():
-        return BlenderBake(size, None, "not available: bpy is not installed here (pip install bpy)")
+        return BlenderBake(size, None, f"not available: bpy is not installed here ({INSTALL})")
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-blender-") as folder:
         try:
-            run = subprocess.run([sys.executable, "-c", _SCRIPT, folder, str(resolution), str(frames), str(TIMEOUT_S)],
-                                 capture_output=True, text=True, timeout=TIMEOUT_S + 60)
+            run = subprocess.run([sys.executable, "-c", _SCRIPT, folder, str(resolution), str(frames), str(STALL_S)],
+                                 capture_output=True, text=True, timeout=TIMEOUT_S)
         except subprocess.TimeoutExpired:
-            return BlenderBake(size, None, f"failed: no result in {TIMEOUT_S + 60} s")
+            return BlenderBake(size, None, f"failed: no result in {TIMEOUT_S} s")
     report = _report(run.stdout)
     if run.returncode != 0 or report is None:
         last = (run.stderr.strip().splitlines() or [f"exit status {run.returncode}"])[-1]
         return BlenderBake(size, None, f"failed: {last}")
     stamps = report["stamps_ns"]
-    if len(stamps) < 3 or stamps[-1] <= stamps[0]:
-        return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked")
+    if report["files"] < frames or len(stamps) < 3 or stamps[-1] <= stamps[0]:
+        return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked "
+                                       f"(none for {STALL_S:g} s)")
     fps = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
-    return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, {report['threads']} threads, "
-                                  f"disp + normal + foam RGBA half ZIP; {1e3 / fps:.1f} ms/frame over "
-                                  f"{len(stamps)} frames")
+    return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, disp + normal + foam RGBA half ZIP "
+                                  f"(no fsync; whitecap's bake fsyncs every file); {1e3 / fps:.1f} ms/frame "
+                                  f"over {len(stamps)} frames")
 
 
 def _report(stdout: str) -> dict | None:

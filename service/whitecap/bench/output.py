@@ -14,7 +14,7 @@ from whitecap.bench.report import results_table
 from whitecap.bench.run import Plan, Result
 from whitecap.bench.table import Table
 from whitecap.bench.targets import targets_table
-from whitecap.bench.throughput import (Throughput, bake_fps_at_target, blender_fps_at_target, measure_throughput,
+from whitecap.bench.throughput import (Throughput, bake_fps_at_target, blender_at_target, measure_throughput,
                                       throughput_table)
 from whitecap.runtime import DeviceInfo
 
@@ -42,8 +42,9 @@ def tables(plan: Plan, results: list[Result], extras: Extras) -> list[Table]:
     grid_table = results_table(results)
     not_run = tuple(f"not run: {m}" for m in extras.missing)
     grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + not_run)
+    blender = blender_at_target(extras.throughput)
     found = [grid_table, targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput),
-                                       blender_fps_at_target(extras.throughput))]
+                                       blender and blender.fps, blender.detail if blender else "")]
     if extras.profiles:
         found.append(profile_table(list(extras.profiles)))
     if extras.throughput:

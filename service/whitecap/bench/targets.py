@@ -73,12 +73,13 @@ def device_targets(results: list[Result], device: str, bake_fps: float | None,
 
 
 def targets_table(results: list[Result], devices: tuple[str, ...], bake_fps: float | None,
-                  blender_fps: float | None = None) -> Table:
+                  blender_fps: float | None = None, blender_unmeasured: str = "") -> Table:
+    """blender_unmeasured: why this run has no Blender rate (the Blender row's detail), if it has none."""
     rows = tuple((device, *t.row()) for device in devices
                  for t in device_targets(results, device, bake_fps, blender_fps))
     blender = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², measured in this run (bpy)." if blender_fps
                else f"Blender: {ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², issue 7's measurement "
-                    "(bpy is not installed here).")
+                    f"(this run: {blender_unmeasured or 'no throughput rows'}).")
     notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.", blender)
     return Table("Issue 7 targets (ratios within this run)", ("device", "target", "measured", "limit", "verdict"),
                  rows, notes)

@@ -40,10 +40,11 @@ def bake_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
     return None
 
 
-def blender_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
+def blender_at_target(rows: tuple[Throughput, ...]) -> Throughput | None:
+    """The Blender row the bake target is judged by (measured or saying why not), if the run has one."""
     for row in rows:
-        if row.what.startswith(f"Blender bake {TARGET_SIZE}²") and row.fps is not None:
-            return row.fps
+        if row.what.startswith(f"Blender bake {TARGET_SIZE}²"):
+            return row
     return None
 
 
@@ -175,5 +176,9 @@ def service_throughput(config: OceanConfig, device: str, subscribers: int, secon
 def throughput_table(rows: list[Throughput]) -> Table:
     body = tuple((r.what, r.device, "-" if r.fps is None else f"{r.fps:.1f}", r.detail) for r in rows)
     notes = ("bake: marginal rate of a serial bake, start-up excluded; service: frames each subscriber received "
-             "(the slowest one), asking for 240 Hz, after 1 s of warm-up.",)
+             "(the slowest one), asking for 240 Hz, after 1 s of warm-up.",
+             "EXR encode only: not a measured rate but a bound, cores / the CPU time (every thread of the process) "
+             "that one encode of a baked frame's file costs.",
+             f"Blender: its Ocean bake through bpy, marginal rate from the files' times; {TARGET_SIZE}² is the grid "
+             "the bake target is judged by.")
     return Table("Throughput (frames/s)", ("what", "device", "frames/s", "detail"), body, notes)
