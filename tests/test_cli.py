@@ -2,6 +2,8 @@ import os
 import subprocess
 import sys
 
+from whitecap import cli
+
 
 def whitecap(*args: str) -> subprocess.CompletedProcess:
     return subprocess.run([sys.executable, "-m", "whitecap.cli", *args], capture_output=True, text=True, timeout=300)
@@ -32,3 +34,14 @@ def test_bad_flags_exit_2_naming_the_field():
         out = whitecap("demo", *args)
         assert out.returncode == 2
         assert field in out.stderr and out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
+
+
+def test_a_command_imports_only_its_own_module_and_help_lists_every_command():
+    probe = ("import sys; from whitecap import cli; code = cli.main(['info']); "
+             "print(code, 'fastapi' in sys.modules, 'distributed' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.splitlines()[-1] == "0 False False"  # info needs neither the web stack nor Dask
+    listed = subprocess.run([sys.executable, "-m", "whitecap.cli", "--help"], capture_output=True, text=True,
+                            timeout=120)
+    assert listed.returncode == 0 and all(name in listed.stdout for name in cli.COMMANDS)

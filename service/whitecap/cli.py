@@ -19,13 +19,16 @@ COMMANDS = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = None) -> argparse.ArgumentParser:
+    """Every subcommand's parser, or with `only`, that one's options alone: the others are listed but
+    their modules (the service's web stack, Dask) are not imported."""
     parser = argparse.ArgumentParser(prog="whitecap", description="Spectral FFT ocean waves on OpenCL.")
     parser.add_argument("--version", action="version", version=f"whitecap {_version()}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (module, help_text) in COMMANDS.items():
         command = sub.add_parser(name, help=help_text, description=help_text)
-        importlib.import_module(module).configure(command)
+        if only in (None, name):
+            importlib.import_module(module).configure(command)
         command.set_defaults(module=module)
     return parser
 
@@ -37,7 +40,8 @@ def _version() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser(argv[0] if argv and argv[0] in COMMANDS else None).parse_args(argv)
     try:
         return int(importlib.import_module(args.module).run(args) or 0)
     except ValidationError as error:  # before ValueError, its base class
