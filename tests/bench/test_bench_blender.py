@@ -1,14 +1,15 @@
 """Blender's own Ocean bake beside whitecap's: timed where bpy is installed, else the row says why, and
 the target falls back to issue 7's number, saying so."""
 
-from whitecap.bench.blender import INSTALL, blender_bake, blender_installed
+from whitecap.bench.blender import INSTALL, blender_bake
+from whitecap.bench.run import installed
 from whitecap.bench.targets import ISSUE_BLENDER_BAKE_S, device_targets, targets_table
 
 
 def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not():
     bake = blender_bake(resolution=8, frames=6)
     assert bake.size == 64
-    if blender_installed():
+    if installed("bpy"):
         assert bake.fps is not None and bake.fps > 0, bake.detail
         assert bake.detail.startswith("Blender ") and "half ZIP" in bake.detail
     else:

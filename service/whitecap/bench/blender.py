@@ -7,12 +7,13 @@ the marginal rate of whitecap's own bake does. The grid of Blender's ocean is re
 so 512² itself cannot be asked for: the bench bakes the grids on either side, 22² = 484 and 23² = 529.
 """
 
-import importlib.util
 import json
 import subprocess
 import sys
 import tempfile
 from dataclasses import dataclass
+
+from whitecap.bench.run import installed
 
 STALL_S = 30.0  # the child gives up once no frame has been finished for this long
 RESOLUTIONS = (22, 23)  # Blender's grid is resolution² per side: 484 and 529 bracket 512
@@ -57,13 +58,6 @@ class BlenderBake:
     detail: str
 
 
-def blender_installed() -> bool:
-    try:
-        return importlib.util.find_spec("bpy") is not None
-    except (ImportError, ValueError):
-        return False
-
-
 def blender_bakes(quick: bool) -> list[BlenderBake]:
     """Both grids beside 512²; a quick run only the one the target is judged by."""
     resolutions = [r for r in RESOLUTIONS if r * r == TARGET_SIZE] if quick else RESOLUTIONS
@@ -72,7 +66,7 @@ def blender_bakes(quick: bool) -> list[BlenderBake]:
 
 def blender_bake(resolution: int, frames: int) -> BlenderBake:
     size = resolution * resolution
-    if not blender_installed():
+    if not installed("bpy"):
         return BlenderBake(size, None, f"not available: bpy is not installed here ({INSTALL})")
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-blender-") as folder:
         try:

@@ -1,5 +1,6 @@
 """One bench run: every case of the grid timed and compared with the float64 references."""
 
+import importlib.util
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
@@ -104,6 +105,14 @@ def _errors(references: References, case: Case, frame: Frame) -> tuple[Errors, E
     reference = references.frame(case.size, case.normals or "spectral", case.cascades, ERROR_OUTPUTS)
     resolution = resolution_errors(references.truth(case.size), frame) if case.cascades == 1 else Errors()
     return same_grid_errors(reference, frame), resolution
+
+
+def installed(module: str) -> bool:
+    """Whether `module` can be imported here, without importing it."""
+    try:
+        return importlib.util.find_spec(module) is not None
+    except (ImportError, ValueError):
+        return False
 
 
 def one_line(error: BaseException) -> str:

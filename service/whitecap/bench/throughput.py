@@ -2,20 +2,23 @@
 (whitecap.bench.blender), and `whitecap serve` to 1 and 8 WebSocket subscribers, each measured
 through its public entry point when that part is installed."""
 
-import importlib.util
 import os
 import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from whitecap.bench.blender import TARGET_SIZE, blender_bakes
 from whitecap.bench.references import settings_at
-from whitecap.bench.run import Plan, one_line
+from whitecap.bench.run import Plan, installed, one_line
 from whitecap.bench.table import Table, ms
 from whitecap.config import OceanConfig
 from whitecap.settings import OUTPUTS
+
+if TYPE_CHECKING:
+    from whitecap.bake import BakeOptions
 
 BAKE_SIZE = 512  # issue 7's bake target
 SERVICE_SIZE = 512
@@ -49,11 +52,13 @@ def blender_at_target(rows: tuple[Throughput, ...]) -> Throughput | None:
 
 
 def _missing(module: str) -> str | None:
-    try:
-        found = importlib.util.find_spec(module)
-    except ModuleNotFoundError:
-        found = None
-    return None if found else f"not available: {module} is not installed here"
+    return None if installed(module) else f"not available: {module} is not installed here"
+
+
+def _bake_options(frames: int, compression: str) -> "BakeOptions":
+    from whitecap.bake import BakeOptions
+
+    return BakeOptions(frames=frames, fps=60.0, outputs=OUTPUTS, precision="half", compression=compression)
 
 
 def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Throughput]:
@@ -84,14 +89,13 @@ def bake_throughput(config: OceanConfig, device: str, frames: int, size: int = B
     what = f"bake {size}², all outputs, half EXR ({compression})"
     if reason := _missing("whitecap.bake"):
         return Throughput(what, device, None, reason)
-    from whitecap.bake import BakeOptions, bake
+    from whitecap.bake import bake
 
     job = bake_config(config, size)
     try:
         with tempfile.TemporaryDirectory(prefix="whitecap-bench-bake-") as folder:
             def seconds(count: int) -> float:
-                options = BakeOptions(frames=count, fps=60.0, outputs=OUTPUTS, precision="half",
-                                      compression=compression)
+                options = _bake_options(count, compression)
                 start = time.perf_counter()
                 bake(job, options, Path(folder) / str(count), device=device, progress=False)
                 return time.perf_counter() - start
@@ -119,14 +123,13 @@ def codec_throughput(config: OceanConfig, device: str, compression: str, size: i
     import OpenEXR
 
     from whitecap import __version__
-    from whitecap.bake import BakeOptions
     from whitecap.bake.exr import encode
     from whitecap.bake.layout import frame_images
     from whitecap.bake.options import BakeJob
     from whitecap.bake.worker import FrameBaker
 
     try:
-        options = BakeOptions(frames=1, fps=60.0, outputs=OUTPUTS, precision="half", compression=compression)
+        options = _bake_options(1, compression)
         with tempfile.TemporaryDirectory(prefix="whitecap-bench-codec-") as folder:
             baker = FrameBaker(BakeJob.of(bake_config(config, size), options, folder, device))
             try:
