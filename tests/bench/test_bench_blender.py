@@ -4,6 +4,7 @@ the target falls back to issue 7's number, saying so."""
 from whitecap.bench.blender import INSTALL, blender_bake
 from whitecap.bench.run import installed
 from whitecap.bench.targets import ISSUE_BLENDER_BAKE_S, device_targets, targets_table
+from whitecap.bench.throughput import Throughput, blender_at_target
 
 
 def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not():
@@ -25,10 +26,12 @@ def test_the_bake_target_is_judged_against_the_blender_rate_it_is_given():
 
 
 def test_the_targets_table_says_where_blenders_number_came_from():
-    measured = targets_table([], ("cpu",), bake_fps=None, blender_fps=10.0)
+    row = "Blender bake 484², disp + normal + foam, half EXR (zip)"
+    measured = targets_table([], ("cpu",), bake_fps=None, blender=Throughput(row, "cpu", 10.0, "timed"))
     assert "100 ms per frame at 484², measured in this run (bpy)" in measured.notes[-1]
-    failed = targets_table([], ("cpu",), bake_fps=None, blender_fps=None, blender_unmeasured="failed: 3 of 40 frames")
+    failed = targets_table([], ("cpu",), bake_fps=None,
+                           blender=Throughput(row, "cpu", None, "failed: 3 of 40 frames"))
     issue_ms = f"{ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms"
     assert f"{issue_ms} per frame at 484², issue 7's measurement (this run: failed: 3 of 40 frames)" in failed.notes[-1]
-    not_run = targets_table([], ("cpu",), bake_fps=None, blender_fps=None)
+    not_run = targets_table([], ("cpu",), bake_fps=None, blender=blender_at_target(()))
     assert "(this run: no throughput rows)" in not_run.notes[-1]

@@ -41,8 +41,9 @@ pattern = os.path.join(folder, "normal_*.exr")
 stall, count, progress = float(sys.argv[4]), 0, time.monotonic()
 while count < frames and time.monotonic() - progress < stall:
     time.sleep(0.02)  # the bake's job thread has no completion hook outside Blender's event loop
-    if len(glob.glob(pattern)) > count:
-        count, progress = len(glob.glob(pattern)), time.monotonic()
+    finished = len(glob.glob(pattern))
+    if finished > count:
+        count, progress = finished, time.monotonic()
 done = sorted(glob.glob(pattern))
 # the newest file may still be being written, so its time is left out
 stamps = [os.stat(p).st_mtime_ns for p in done[:-1]]

@@ -42,9 +42,8 @@ def tables(plan: Plan, results: list[Result], extras: Extras) -> list[Table]:
     grid_table = results_table(results)
     not_run = tuple(f"not run: {m}" for m in extras.missing)
     grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + not_run)
-    blender = blender_at_target(extras.throughput)
     found = [grid_table, targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput),
-                                       blender and blender.fps, blender.detail if blender else "")]
+                                       blender_at_target(extras.throughput))]
     if extras.profiles:
         found.append(profile_table(list(extras.profiles)))
     if extras.throughput:

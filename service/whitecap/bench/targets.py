@@ -7,6 +7,7 @@ from whitecap.bench.grid import WHITECAP
 from whitecap.bench.peers import FFTW_THREADS
 from whitecap.bench.run import Result
 from whitecap.bench.table import Table, error_cell, ms
+from whitecap.bench.throughput import Throughput
 
 FFTW_PEER = f"pyfftw complex64 x{FFTW_THREADS}"
 ISSUE_BLENDER_BAKE_S = 0.121  # Blender's Ocean bake, s per frame at 484² on a 2-vCPU Zen1 (issue 7)
@@ -73,13 +74,14 @@ def device_targets(results: list[Result], device: str, bake_fps: float | None,
 
 
 def targets_table(results: list[Result], devices: tuple[str, ...], bake_fps: float | None,
-                  blender_fps: float | None = None, blender_unmeasured: str = "") -> Table:
-    """blender_unmeasured: why this run has no Blender rate (the Blender row's detail), if it has none."""
+                  blender: Throughput | None = None) -> Table:
+    """blender: this run's Blender row at 484², measured or saying why not; None where the run had none."""
+    blender_fps = blender.fps if blender else None
     rows = tuple((device, *t.row()) for device in devices
                  for t in device_targets(results, device, bake_fps, blender_fps))
-    blender = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², measured in this run (bpy)." if blender_fps
-               else f"Blender: {ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², issue 7's measurement "
-                    f"(this run: {blender_unmeasured or 'no throughput rows'}).")
-    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.", blender)
+    note = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², measured in this run (bpy)." if blender_fps
+            else f"Blender: {ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², issue 7's measurement "
+                 f"(this run: {blender.detail if blender else 'no throughput rows'}).")
+    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.", note)
     return Table("Issue 7 targets (ratios within this run)", ("device", "target", "measured", "limit", "verdict"),
                  rows, notes)

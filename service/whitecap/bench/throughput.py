@@ -22,7 +22,8 @@ if TYPE_CHECKING:
 
 BAKE_SIZE = 512  # issue 7's bake target
 SERVICE_SIZE = 512
-BAKE_COMPRESSIONS = ("zip", "rle", "none")  # zip (the default, and Blender's) is the target row
+TARGET_COMPRESSION = "zip"  # the default, and Blender's: the bake target's row
+BAKE_COMPRESSIONS = (TARGET_COMPRESSION, "rle", "none")
 SUBSCRIBERS = (1, 8)
 STREAM_CHANNELS = ("height", "displacement", "normal", "foam")
 FAST = 240.0  # Hz: subscribers ask for this, so the tick rate is bound by the compute, not by a rate
@@ -38,7 +39,7 @@ class Throughput:
 
 def bake_fps_at_target(rows: tuple[Throughput, ...]) -> float | None:
     for row in rows:
-        if row.what.startswith(f"bake {BAKE_SIZE}²") and row.what.endswith("(zip)") and row.fps is not None:
+        if row.what.startswith(f"bake {BAKE_SIZE}²") and row.what.endswith(f"({TARGET_COMPRESSION})") and row.fps is not None:
             return row.fps
     return None
 
@@ -68,12 +69,13 @@ def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Thro
         for compression in BAKE_COMPRESSIONS[:1] if plan.quick else BAKE_COMPRESSIONS:
             rows.append(bake_throughput(plan.config, device, frames=6 if plan.quick else 20, compression=compression))
         if not plan.quick:
-            rows.append(codec_throughput(plan.config, device, compression="zip"))
+            rows.append(codec_throughput(plan.config, device, compression=TARGET_COMPRESSION))
         for count in SUBSCRIBERS:
             progress(f"service throughput on {device}, {count} subscribers")
             rows.append(service_throughput(plan.config, device, count, seconds=2.0 if plan.quick else 8.0))
     progress("Blender's Ocean bake")
-    rows += [Throughput(f"Blender bake {b.size}², disp + normal + foam, half EXR (zip)", "cpu", b.fps, b.detail)
+    rows += [Throughput(f"Blender bake {b.size}², disp + normal + foam, half EXR ({TARGET_COMPRESSION})", "cpu", b.fps,
+                        b.detail)
              for b in blender_bakes(plan.quick)]
     return rows
 
