@@ -1,4 +1,4 @@
-/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md),
+/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md §Evolution, §Displacement),
    over WC_LANES adjacent wave vectors at once (complex.h). */
 #include "complex.h"
 

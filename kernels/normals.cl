@@ -1,4 +1,4 @@
-/* Tangents, normals and the Jacobian of the displaced surface (x + chop Dx, y + chop Dy, h), MATH.md:
+/* Tangents, normals and the Jacobian of the displaced surface (x + chop Dx, y + chop Dy, h), MATH.md §Normals:
    spectrally from the derivative fields, or by central periodic differences of the displaced grid.
    Each work-item takes WC_LANES consecutive x of one row (complex.h). */
 #include "complex.h"

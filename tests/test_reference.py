@@ -1,4 +1,4 @@
-"""Invariants of the float64 reference (MATH.md), property-tested."""
+"""Invariants of the float64 reference (MATH.md §Amplitudes, §Evolution, §Jacobian), property-tested."""
 
 import math
 
@@ -92,7 +92,7 @@ def test_normals_are_unit_and_up_where_the_surface_does_not_fold():
 
 
 def test_finite_differences_lose_slope_that_spectral_derivatives_keep():
-    """MATH.md: central differences scale each slope by sin(k d)/(k d) (a documented trade-off)."""
+    """MATH.md §Normals: central differences scale each slope by sin(k d)/(k d) (a documented trade-off)."""
     s = SeaState(spectrum="phillips", wind_speed=10.0)
     spectral = reference(s, size=64, patch=100.0, chop=0.0).frame(1.0, ("normal",)).normal
     fd = reference(s, size=64, patch=100.0, chop=0.0, normals="finite-difference").frame(1.0, ("normal",)).normal

@@ -1,6 +1,6 @@
 """Which real spectral fields each output needs, and how they pair into complex transforms.
 
-Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md). A plane that
+Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md §Displacement). A plane that
 holds one field alone has a Hermitian spectrum, which the lanes FFT transforms at about half cost
 (kernels/fft_lanes.cl): the height has a plane to itself, so that a height-only frame is the cheapest.
 Each multiplier is one of eight basis terms of k (kernels/evolve.cl, multiplier_basis), real or
@@ -94,7 +94,7 @@ class Packing:
 
 
 def spectral_multiplier(name: str, kx: np.ndarray, ky: np.ndarray) -> np.ndarray:
-    """Float64 multiplier on h~(k) that gives the field's spectrum (MATH.md signs)."""
+    """Float64 multiplier on h~(k) that gives the field's spectrum (MATH.md §Displacement)."""
     k = np.hypot(kx, ky)
     inv_k = np.divide(1.0, k, out=np.zeros_like(k), where=k > 0.0)
     return {

@@ -20,7 +20,7 @@ def reduced_phase(omega: np.ndarray, t: float) -> np.ndarray:
 
 
 def height_spectrum(c: CascadePlan, t: float) -> np.ndarray:
-    """h~(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}, phase reduced in double (MATH.md)."""
+    """h~(k, t) = h0(k) e^{-i w t} + conj(h0(-k)) e^{+i w t}, phase reduced in double (MATH.md §Evolution)."""
     rotor = np.exp(-1j * reduced_phase(c.omega, t))
     return c.h0 * rotor + c.h0_minus_conj * np.conj(rotor)
 

@@ -1,12 +1,27 @@
-"""Float64 surface quantities from spectral fields (MATH.md): the reference twin of kernels/normals.cl."""
+"""Float64 surface quantities from spectral fields (MATH.md §Normals, §Jacobian): the reference twin of kernels/normals.cl."""
 
 import numpy as np
 
 from whitecap.foam import FoamMix
 
 
-def foam_source(jacobian: np.ndarray, threshold: float, saturation: float) -> np.ndarray:
-    return np.clip((threshold - jacobian) / (threshold - saturation), 0.0, 1.0)
+def foam_source(jacobian: np.ndarray, threshold: float, ramp: float) -> np.ndarray:
+    """How strongly the surface breaks: 0 above the threshold, 1 from `ramp` below it (MATH.md §Foam)."""
+    return np.clip((threshold - jacobian) / ramp, 0.0, 1.0)
+
+
+def bilinear(tile: np.ndarray, patch: float, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """A periodic tile (N, N) or (N, N, C) of side `patch` at world positions, bilinearly."""
+    n = tile.shape[0]
+    u, v = np.mod(x, patch) * (n / patch), np.mod(y, patch) * (n / patch)
+    i0, j0 = np.floor(u).astype(int) % n, np.floor(v).astype(int) % n
+    fu, fv = u - np.floor(u), v - np.floor(v)
+    i1, j1 = (i0 + 1) % n, (j0 + 1) % n
+    if tile.ndim == 3:
+        fu, fv = fu[..., None], fv[..., None]
+    top = tile[j0, i0] * (1 - fu) + tile[j0, i1] * fu
+    bottom = tile[j1, i0] * (1 - fu) + tile[j1, i1] * fu
+    return top * (1 - fv) + bottom * fv
 
 
 def _central(field: np.ndarray, axis: int) -> np.ndarray:
@@ -39,6 +54,23 @@ def jacobian(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bo
     return tx[..., 0] * ty[..., 1] - tx[..., 1] * ty[..., 0]
 
 
+def strain(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bool) -> np.ndarray:
+    """(N, N, 4): the gradient of the horizontal displacement, (tx.x - 1, ty.y - 1, tx.y, ty.x) of the
+    tangents, whose sums over cascades give the whole surface's Jacobian (kernels/foam.cl)."""
+    if chop == 0.0:
+        return np.zeros((*next(iter(f.values())).shape, 4))
+    if spectral:
+        dxx, dyy, dxy = (chop * f[n] for n in ("dxx", "dyy", "dxy"))
+        return np.stack([dxx, dyy, dxy, dxy], axis=-1)
+    dx, dy = chop * f["dx"], chop * f["dy"]
+    return np.stack([_central(dx, 1), _central(dy, 0), _central(dy, 1), _central(dx, 0)], axis=-1) / (2.0 * spacing)
+
+
+def strain_jacobian(total: np.ndarray) -> np.ndarray:
+    """J = (1 + A)(1 + B) - C D of summed strains (A, B, C, D)."""
+    return (1.0 + total[..., 0]) * (1.0 + total[..., 1]) - total[..., 2] * total[..., 3]
+
+
 def normal(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bool) -> np.ndarray:
     tx, ty = tangents(f, chop, spacing, spectral)
     n = np.cross(tx, ty)
@@ -51,9 +83,8 @@ def assemble(
     chop: float,
     spacing: float,
     spectral: bool,
-    foam: tuple[FoamMix, np.ndarray, np.ndarray, float, float] | None = None,
 ) -> dict[str, np.ndarray]:
-    """Requested outputs from the fields. foam = (mix, F0, F1, threshold, saturation)."""
+    """The requested outputs of one cascade from its fields, foam aside (whole_surface_foam)."""
     out: dict[str, np.ndarray] = {}
     if "height" in outputs:
         out["height"] = f["h"]
@@ -61,12 +92,11 @@ def assemble(
         out["displacement"] = np.stack([chop * f["dx"], chop * f["dy"], f["h"]], axis=-1)
     if "normal" in outputs:
         out["normal"] = normal(f, chop, spacing, spectral)
-    if {"jacobian", "foam"} & outputs:
-        j = jacobian(f, chop, spacing, spectral)
-        if "jacobian" in outputs:
-            out["jacobian"] = j
-        if "foam" in outputs and foam is not None:
-            mix, f0, f1, threshold, saturation = foam
-            history = mix.weights[0] * f0 + mix.weights[1] * f1
-            out["foam"] = mix.carry * history + (1.0 - mix.carry) * foam_source(j, threshold, saturation)
+    if "jacobian" in outputs:
+        out["jacobian"] = jacobian(f, chop, spacing, spectral)
     return out
+
+
+def foam_of(mix: FoamMix, f0: np.ndarray, f1: np.ndarray, source: np.ndarray) -> np.ndarray:
+    """A frame's foam: the history decayed since its last step, or the breaking now, whichever is more."""
+    return np.maximum(mix.carry * (mix.weights[0] * f0 + mix.weights[1] * f1), source)

@@ -21,7 +21,7 @@ def test_pierson_moskowitz_by_hs_tp_meets_hs(hs, tp):
 
 
 def test_pierson_moskowitz_closed_form():
-    """(5/16) Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴), MATH.md (the paper's eq. 29 is garbled)."""
+    """(5/16) Hs² ωp⁴ ω⁻⁵ exp(−5/4 (ωp/ω)⁴), MATH.md §Spectra (the paper's eq. 29 is garbled)."""
     hs, tp = 3.0, 9.0
     wp = 2.0 * math.pi / tp
     w = np.geomspace(0.3, 5.0, 50) * wp
@@ -31,7 +31,7 @@ def test_pierson_moskowitz_closed_form():
 
 @pytest.mark.parametrize("u", [3.0, 10.0, 25.0])
 def test_pierson_moskowitz_wind(u):
-    wp = 0.855 * GRAVITY / u  # U10 form: MATH.md 0.877 g/U19.5 = 0.855 g/U10
+    wp = 0.855 * GRAVITY / u  # U10 form: MATH.md §Spectra, 0.877 g/U19.5 = 0.855 g/U10
     m0 = dense_m0(lambda w: spectra.pierson_moskowitz_wind(w, u), wp)
     assert m0 == pytest.approx(0.0081 * GRAVITY**2 / (5.0 * wp**4), rel=1e-7)
     sea = SeaState(spectrum="pierson-moskowitz", wind_speed=u)
@@ -117,7 +117,7 @@ def test_bessel_k1_reference():
 
 @pytest.mark.parametrize("u", [5.0, 20.0])
 def test_phillips_m0_closed_form(u):
-    """m0 = πAU⁴/(2g²) for the symmetric |k̂·ŵ|² (MATH.md; the paper drops the π)."""
+    """m0 = πAU⁴/(2g²) for the symmetric |k̂·ŵ|² (MATH.md §Normalisation; the paper drops the π)."""
     sea = SeaState(spectrum="phillips", wind_speed=u, spreading="cos2-symmetric")
     expected = math.pi * sea.phillips_amplitude * u**4 / (2.0 * GRAVITY**2)
     assert sea.m0 == pytest.approx(expected, rel=1e-8)
@@ -135,7 +135,7 @@ def test_phillips_m0_with_small_wave_suppression(cutoff):
 
 
 def test_phillips_literal_form():
-    """Ψ = A k⁻⁴ (k̂·ŵ)² exp(−1/(kL)²) (squared: MATH.md), and SeaState's cos2-symmetric is that Ψ."""
+    """Ψ = A k⁻⁴ (k̂·ŵ)² exp(−1/(kL)²) (squared: MATH.md §Spectra), and SeaState's cos2-symmetric is that Ψ."""
     u, a = 10.0, 2e-3
     length = u * u / GRAVITY
     k = np.array([0.5, 1.0, 2.0]) / length

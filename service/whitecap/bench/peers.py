@@ -84,7 +84,7 @@ def central(field: np.ndarray, axis: int, scale: float) -> np.ndarray:
 
 def plain_surface(h: np.ndarray, dx: np.ndarray, dy: np.ndarray, chop: float, spacing: float) -> dict[str, np.ndarray]:
     """Height, displacement, unit normal and Jacobian of the displaced surface (x + chop Dx, y + chop Dy, h)
-    from central differences over two spacings (MATH.md: n = t_x x t_y, n_z = J)."""
+    from central differences over two spacings (MATH.md §Normals: n = t_x x t_y, n_z = J)."""
     scale = h.dtype.type(1.0 / (2.0 * spacing))
     lam = h.dtype.type(chop)
     hx, hy = central(h, 1, scale), central(h, 0, scale)

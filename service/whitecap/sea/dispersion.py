@@ -1,4 +1,4 @@
-"""Dispersion relation ω(k): deep, finite-depth and capillary-gravity waves (MATH.md)."""
+"""Dispersion relation ω(k): deep, finite-depth and capillary-gravity waves (MATH.md §Dispersion)."""
 
 from dataclasses import dataclass
 
@@ -83,7 +83,7 @@ def wavenumber(w: np.ndarray, depth: float | None = None, capillary: bool = Fals
 
 
 def quantise(w: np.ndarray, loop_period: float | None) -> np.ndarray:
-    """ω̃ = round(ω/ω0)·ω0 with ω0 = 2π/T, so that every mode repeats after T (MATH.md)."""
+    """ω̃ = round(ω/ω0)·ω0 with ω0 = 2π/T, so that every mode repeats after T (MATH.md §Dispersion)."""
     w = np.asarray(w, dtype=np.float64)
     if loop_period is None:
         return w.copy()

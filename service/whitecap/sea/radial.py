@@ -1,7 +1,7 @@
 """A sea's non-directional content: S(ω) and E(k) = ∫Ψ(k, θ) k dθ, tied by one dispersion.
 
 E(k) dk = S(ω) dω, so E(k) = S(ω(k)) dω/dk and S(ω) = E(k(ω)) / (dω/dk). Then the directional
-spectrum is Ψ(k, θ) = E(k) D(ω, θ) / k, which is MATH.md's S(ω) D (dω/dk) / k (paper eq. 26).
+spectrum is Ψ(k, θ) = E(k) D(ω, θ) / k, which is S(ω) D (dω/dk) / k (MATH.md §Spectra; paper eq. 26).
 """
 
 from collections.abc import Callable

@@ -1,4 +1,4 @@
-"""Observer scales: Beaufort (wind) and Douglas (sea state, a wave-height scale; MATH.md)."""
+"""Observer scales: Beaufort (wind) and Douglas (sea state, a wave-height scale; MATH.md §Scales)."""
 
 # Douglas degree → representative Hs (m): the middle of the degree's height band,
 # 0 glassy 0 | 1 rippled 0–0.1 | 2 smooth 0.1–0.5 | 3 slight 0.5–1.25 | 4 moderate 1.25–2.5 |

@@ -1,4 +1,4 @@
-"""One-sided frequency spectra S(ω) (m²·s/rad) and the Phillips wavenumber spectrum (MATH.md)."""
+"""One-sided frequency spectra S(ω) (m²·s/rad) and the Phillips wavenumber spectrum (MATH.md §Spectra)."""
 
 from collections.abc import Sequence
 from functools import lru_cache
@@ -20,7 +20,7 @@ def moment_rule(omega_p: float, omega_max: float = 0.0) -> Rule:
 
 
 def jonswap(omega: np.ndarray, alpha: float, omega_p: float, gamma: float = 3.3) -> np.ndarray:
-    """S = α g² ω⁻⁵ exp(−5/4 (ωp/ω)⁴) γ^r, r = exp(−(ω−ωp)²/(2σ²ωp²)) (MATH.md).
+    """S = α g² ω⁻⁵ exp(−5/4 (ωp/ω)⁴) γ^r, r = exp(−(ω−ωp)²/(2σ²ωp²)) (MATH.md §Spectra).
 
     γ = 1 is Pierson–Moskowitz.
     """
@@ -116,7 +116,7 @@ def phillips(
     kx: np.ndarray, ky: np.ndarray, amplitude: float, wind_speed: float,
     wind_unit: tuple[float, float], cutoff: float = 0.0,
 ) -> np.ndarray:
-    """Ψ(k) = A k⁻⁴ (k̂·ŵ)² exp(−1/(kL)²) exp(−k²l²) (MATH.md; the paper's exp(−1/(kL)) is a typo)."""
+    """Ψ(k) = A k⁻⁴ (k̂·ŵ)² exp(−1/(kL)²) exp(−k²l²) (MATH.md §Spectra; the paper's exp(−1/(kL)) is a typo)."""
     kx, ky = np.broadcast_arrays(np.asarray(kx, dtype=np.float64), np.asarray(ky, dtype=np.float64))
     k2 = kx * kx + ky * ky
     along = kx * wind_unit[0] + ky * wind_unit[1]
