@@ -1,22 +1,42 @@
-# whitecap serve in a container. Build from the repository root:
-#   docker build -f docker/Dockerfile -t whitecap .      (or: docker compose -f docker/compose.yaml up)
-# The Python environment is the one .ci/run installs (venv + pip install -e '.[dev]'; the PyPI PoCL,
-# pocl-binary-distribution, is the OpenCL device). Of .ci/run's system packages it takes gcc only:
-# chromium and nodejs are for the browser tests, not the service.
-FROM python:3.11-slim
+# whitecap serve in a container, as a non-root user. Build from the repository root:
+#   docker build -f docker/Dockerfile -t whitecap .      (or: docker compose -f docker/compose.yaml up --build)
+# Two stages. The first builds a virtual environment: the runtime dependencies first, read from
+# pyproject.toml, in a layer of their own, so that a source change reinstalls whitecap alone. The second
+# copies that environment and the web viewer into a fresh slim image: no test tools, no compiler.
+ARG BASE=python:3.11-slim-bookworm
 
-# gcc and the libc headers, to build the clients/c shared-memory reader inside the container.
-RUN apt-get update && apt-get install -y --no-install-recommends gcc libc6-dev && rm -rf /var/lib/apt/lists/*
+FROM ${BASE} AS build
+ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1
+RUN python -m venv /opt/whitecap
+WORKDIR /src
+COPY pyproject.toml ./
+RUN python -c "import tomllib; print(*tomllib.load(open('pyproject.toml', 'rb'))['project']['dependencies'], sep='\n')" \
+        > requirements.txt \
+    && /opt/whitecap/bin/pip install -r requirements.txt
+COPY README.md ./
+COPY kernels ./kernels
+COPY service ./service
+RUN /opt/whitecap/bin/pip install --no-deps .
 
-WORKDIR /app
-COPY . /app
-RUN python3 -m venv .venv && .venv/bin/pip install -q -e '.[dev]'
-
-ENV PATH=/app/.venv/bin:$PATH \
-    WHITECAP_CACHE_DIR=/app/.cache/kernels \
+FROM ${BASE}
+# PoCL (the OpenCL device) compiles kernels with its own LLVM but links each one with the system's
+# ld against libgcc and libc: binutils and those two development packages, not all of gcc. Unpinned:
+# the image takes bookworm's security updates when rebuilt.
+# hadolint ignore=DL3008
+RUN apt-get update \
+    && apt-get install -y --no-install-recommends binutils libc6-dev libgcc-12-dev \
+    && rm -rf /var/lib/apt/lists/* \
+    && groupadd --gid 10001 whitecap \
+    && useradd --create-home --uid 10001 --gid 10001 --shell /usr/sbin/nologin whitecap
+COPY --from=build /opt/whitecap /opt/whitecap
+COPY clients/web /opt/whitecap/share/viewer
+USER 10001:10001
+WORKDIR /home/whitecap
+ENV PATH=/opt/whitecap/bin:$PATH \
+    WHITECAP_CACHE_DIR=/home/whitecap/.cache/whitecap/kernels \
     PYTHONUNBUFFERED=1
 EXPOSE 8000
 HEALTHCHECK --interval=10s --timeout=3s --start-period=60s --retries=3 \
     CMD ["python", "-c", "import sys, urllib.request; sys.exit(urllib.request.urlopen('http://127.0.0.1:8000/v1/health', timeout=2).status != 200)"]
 # Set WHITECAP_TOKEN to guard PUT /v1/sea and PUT /v1/clock; add "--shm", "NAME" to publish the ring.
-CMD ["whitecap", "serve", "--host", "0.0.0.0", "--port", "8000"]
+CMD ["whitecap", "serve", "--host", "0.0.0.0", "--port", "8000", "--viewer", "/opt/whitecap/share/viewer"]

@@ -6,7 +6,8 @@ services:
       context: ..
       dockerfile: docker/Dockerfile
     image: whitecap:latest
-    command: ["whitecap", "serve", "--host", "0.0.0.0", "--port", "8000", "--config", "/config/whitecap.toml"]
+    command: ["whitecap", "serve", "--host", "0.0.0.0", "--port", "8000", "--viewer", "/opt/whitecap/share/viewer",
+              "--config", "/config/whitecap.toml"]
     ports:
       - "127.0.0.1:8000:8000"   # loopback on the host; widen deliberately, with a token
     environment:
