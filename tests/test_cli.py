@@ -3,6 +3,7 @@ import subprocess
 import sys
 
 from whitecap import cli
+from whitecap.settings import OceanSettings
 
 
 def whitecap(*args: str) -> subprocess.CompletedProcess:
@@ -13,8 +14,17 @@ def test_info_lists_devices_the_choice_and_the_cache(device):
     out = whitecap("info", "--device", device)
     assert out.returncode == 0, out.stderr
     assert "OpenCL devices:" in out.stdout and f"using: {device}" in out.stdout
-    assert f"FFT strategy at N=512: {os.environ['WHITECAP_FFT']}" in out.stdout
     assert "kernel cache:" in out.stdout
+
+
+def test_info_names_the_fft_strategy_at_the_default_or_the_asked_grid_size(device, tmp_path):
+    default = OceanSettings().size
+    out = whitecap("info", "--device", device)
+    assert f"FFT strategy at N={default}: {os.environ['WHITECAP_FFT']}" in out.stdout, out.stdout
+    config = tmp_path / "ocean.toml"
+    config.write_text("[ocean]\nsize = 128\n")
+    assert "FFT strategy at N=128:" in whitecap("info", "--device", device, "--config", str(config)).stdout
+    assert "FFT strategy at N=512:" in whitecap("info", "--device", device, "--size", "512").stdout
 
 
 def test_info_with_an_unknown_device_exits_2_with_one_line():

@@ -34,7 +34,7 @@ def test_unknown_backend_and_outputs_are_refused():
     o = Ocean(SEA, size=16, backend="reference")
     with pytest.raises(ValueError, match="outputs"):
         o.frame(0.0, ("velocity",))
-    with pytest.raises(ValueError, match="t must be"):
+    with pytest.raises(ValueError, match="t: must be"):
         o.frame(float("nan"))
     with pytest.raises(AttributeError, match="not among the requested outputs"):
         o.frame(0.0, ("height",)).normal

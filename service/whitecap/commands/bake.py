@@ -4,23 +4,22 @@ import argparse
 import sys
 from pathlib import Path
 
-from pydantic import ValidationError
-
 from whitecap.bake import BakeError, BakeOptions, bake
 from whitecap.bake.exr import COMPRESSION
 from whitecap.bake.options import BLENDER_OUTPUTS
-from whitecap.config import add_config_options, config_from_args, describe_validation_error
+from whitecap.config import add_config_options, config_from_args
+from whitecap.errors import WhitecapError
 from whitecap.settings import OUTPUTS
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("out_dir", metavar="OUT_DIR", type=Path, help="folder of the sequence (created if missing)")
     timing = parser.add_argument_group("frames")
-    timing.add_argument("--frames", type=int, required=True, help="number of frames")
-    timing.add_argument("--fps", type=float, required=True, help="frames per second")
-    timing.add_argument("--start", type=float, default=0.0, help="time of the first frame, s (default 0)")
+    timing.add_argument("--frames", type=int, required=True, metavar="N", help="number of frames to write")
+    timing.add_argument("--fps", type=float, required=True, metavar="HZ", help="frames per second of sim time")
+    timing.add_argument("--start", type=float, default=0.0, metavar="S", help="time of the first frame, s (default 0)")
     files = parser.add_argument_group("files")
-    files.add_argument("--outputs", type=_names, default=None,
+    files.add_argument("--outputs", type=_names, default=None, metavar="NAMES",
                        help=f"comma separated, from {','.join(OUTPUTS)} (default: all; blender layout: "
                             f"{','.join(BLENDER_OUTPUTS)})")
     files.add_argument("--layout", choices=("whitecap", "blender"), default="whitecap",
@@ -32,7 +31,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     run.add_argument("--resume", action=argparse.BooleanOptionalAction, default=None,
                      help="bake only the frames the manifest lacks (default: on when OUT_DIR has a manifest)")
     run.add_argument("--overwrite", action="store_true", help="replace a bake with other parameters")
-    run.add_argument("--workers", type=int, default=0, help="run a local Dask cluster of K worker processes")
+    run.add_argument("--workers", type=int, default=0, metavar="K",
+                     help="run a local Dask cluster of K worker processes (default 0: serial)")
     run.add_argument("--scheduler", metavar="ADDRESS", help="use an existing Dask cluster (tcp://host:8786)")
     run.add_argument("--backend", choices=("opencl", "reference"), default="opencl",
                      help="opencl (default) or the float64 NumPy reference")
@@ -54,17 +54,14 @@ def options_from_args(args: argparse.Namespace) -> BakeOptions:
         values["outputs"] = args.outputs
     elif blender:
         values["outputs"] = BLENDER_OUTPUTS
-    try:
-        return BakeOptions(**values)
-    except ValidationError as error:
-        raise ValueError(describe_validation_error(error)) from None
+    return BakeOptions(**values)
 
 
 def run(args: argparse.Namespace) -> int:
     if args.workers < 0:
-        raise ValueError(f"workers: must be 0 (serial) or more, got {args.workers}")
+        raise WhitecapError("workers", f"must be 0 (serial) or more, got {args.workers}")
     if args.workers and args.scheduler:
-        raise ValueError("workers: give --workers (a local cluster) or --scheduler (an existing one), not both")
+        raise WhitecapError("workers", "give --workers (a local cluster) or --scheduler (an existing one), not both")
     options = options_from_args(args)
     config = config_from_args(args)
     try:

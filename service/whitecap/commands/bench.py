@@ -7,6 +7,7 @@ from pathlib import Path
 from whitecap.bench.grid import NORMALS, OUTPUT_SETS, REFERENCE, SIZES, WHITECAP, Grid, quick_grid
 from whitecap.bench.load import LoadSettings
 from whitecap.config import OceanConfig, add_config_options, config_from_args
+from whitecap.errors import WhitecapError
 from whitecap.runtime import choose_device, list_devices
 
 LOAD = LoadSettings()
@@ -17,25 +18,28 @@ def configure(parser: argparse.ArgumentParser) -> None:
     bench = parser.add_argument_group("bench (the grid spans --sizes, --outputs, 1 and 3 cascades and both normals "
                                       "methods; --size, --cascades or --normals pin one value)")
     bench.add_argument("--quick", action="store_true", help="a small grid in under a minute (N 256 and 512)")
-    bench.add_argument("--sizes", type=_sizes, help=f"grid sizes N, comma separated (default {_join(SIZES)})")
-    bench.add_argument("--outputs", type=_outputs, help=f"output sets from {_join(OUTPUT_SETS)} (default all of them)")
+    bench.add_argument("--sizes", type=_sizes, metavar="N,...",
+                       help=f"grid sizes N, comma separated (default {_join(SIZES)})")
+    bench.add_argument("--outputs", type=_outputs, metavar="SETS",
+                       help=f"output sets from {_join(OUTPUT_SETS)} (default all of them)")
     bench.add_argument("--device", action="append", dest="devices", metavar="DEVICE",
                        help="OpenCL device to bench (repeatable; default every device with fp64)")
     bench.add_argument("--no-reference", action="store_true", help="do not time the float64 backend")
     bench.add_argument("--no-peers", action="store_true", help="do not run the NumPy/pyFFTW/pyvkfft peers")
-    bench.add_argument("--time", type=float, default=100.0, help="t of the compared frame, s (default 100)")
+    bench.add_argument("--time", type=float, default=100.0, metavar="S",
+                       help="t of the compared frame, s (default 100)")
     bench.add_argument("--profile", action="store_true", help="also launches per frame and device time per stage")
     bench.add_argument("--throughput", action=argparse.BooleanOptionalAction, default=True,
                        help="bake and service frames/s (default: on)")
-    bench.add_argument("--out", type=Path, default=Path("bench-results"),
+    bench.add_argument("--out", type=Path, default=Path("bench-results"), metavar="DIR",
                        help="folder for bench.md, bench.json and bench.png (default ./bench-results)")
     load = parser.add_argument_group("load (instead of the grid: a loopback load on `whitecap serve`)")
     load.add_argument("--load", action="store_true",
                       help="WebSocket subscribers plus tile fetches for a fixed time; exit 1 if health got slow")
-    load.add_argument("--load-subscribers", type=int, default=LOAD.subscribers,
-                      help=f"subscribers (default {LOAD.subscribers})")
-    load.add_argument("--load-seconds", type=float, default=LOAD.seconds,
-                      help=f"measured seconds (default {LOAD.seconds:g})")
+    load.add_argument("--load-subscribers", type=int, default=LOAD.subscribers, metavar="N",
+                      help=f"WebSocket subscribers at once (default {LOAD.subscribers})")
+    load.add_argument("--load-seconds", type=float, default=LOAD.seconds, metavar="S",
+                      help=f"how long the load is measured (default {LOAD.seconds:g})")
 
 
 def _join(items: object) -> str:
@@ -62,7 +66,8 @@ def grid_from_args(args: argparse.Namespace, devices: tuple[str, ...]) -> Grid:
     sizes = (args.ocean__size,) if args.ocean__size else args.sizes or base.sizes
     for n in sizes:
         if n < 16 or n > 2048 or n & (n - 1):
-            raise ValueError(f"sizes: each N must be a power of two from 16 to 2048 (2N is the reference), got {n}")
+            raise WhitecapError("sizes",
+                                f"each N must be a power of two from 16 to 2048 (2N is the reference), got {n}")
     return Grid(
         sizes=tuple(sizes),
         cascades=(args.ocean__cascades,) if args.ocean__cascades else base.cascades,
@@ -108,7 +113,7 @@ def _progress(line: str) -> None:
 
 def run_load_command(args: argparse.Namespace, config: OceanConfig, device: str) -> int:
     if args.load_subscribers < 1 or not 0 < args.load_seconds <= 3600:
-        raise ValueError("load: --load-subscribers must be at least 1 and --load-seconds in (0, 3600]")
+        raise WhitecapError("load", "--load-subscribers must be at least 1 and --load-seconds in (0, 3600]")
     from whitecap.bench.load import run_load
 
     settings = LoadSettings(subscribers=args.load_subscribers, seconds=args.load_seconds)

@@ -6,6 +6,7 @@ import time
 import numpy as np
 
 from whitecap.config import add_config_options, config_from_args
+from whitecap.errors import WhitecapError
 from whitecap.ocean import Ocean
 from whitecap.settings import OUTPUTS
 
@@ -13,12 +14,12 @@ from whitecap.settings import OUTPUTS
 def configure(parser: argparse.ArgumentParser) -> None:
     add_config_options(parser)
     parser.add_argument("--device", help="OpenCL device (see `whitecap info`)")
-    parser.add_argument("--frames", type=int, default=20, help="frames to time (default 20)")
+    parser.add_argument("--frames", type=int, default=20, metavar="N", help="frames to time (default 20)")
 
 
 def run(args: argparse.Namespace) -> int:
     if args.frames < 1:
-        raise ValueError(f"frames: must be at least 1, got {args.frames}")
+        raise WhitecapError("frames", f"must be at least 1, got {args.frames}")
     config = config_from_args(args)
     with Ocean.from_settings(config.sea, config.ocean, device=args.device) as ocean:
         report = ocean.report()

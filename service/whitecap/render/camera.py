@@ -5,6 +5,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from whitecap.errors import WhitecapError
+
 MIN_ALTITUDE, MAX_ALTITUDE = 1.0, 10_000.0  # the viewer's fly/orbit range, m
 PITCH_LIMIT = 89.9  # degrees; keeps the basis away from the poles
 
@@ -20,13 +22,13 @@ class Camera:
     def __post_init__(self) -> None:
         values = (*self.position, self.yaw, self.pitch, self.fov, self.aspect)
         if len(self.position) != 3 or not all(math.isfinite(v) for v in values):
-            raise ValueError(f"camera: position, yaw, pitch, fov and aspect must be finite, got {values}")
+            raise WhitecapError("camera", f"position, yaw, pitch, fov and aspect must be finite, got {values}")
         if abs(self.pitch) > 90.0:
-            raise ValueError(f"camera.pitch: must be in [-90, 90] degrees, got {self.pitch}")
+            raise WhitecapError("camera.pitch", f"must be in [-90, 90] degrees, got {self.pitch}")
         if not 1.0 <= self.fov <= 150.0:
-            raise ValueError(f"camera.fov: must be in [1, 150] degrees, got {self.fov}")
+            raise WhitecapError("camera.fov", f"must be in [1, 150] degrees, got {self.fov}")
         if not 0.05 <= self.aspect <= 20.0:
-            raise ValueError(f"camera.aspect: must be in [0.05, 20], got {self.aspect}")
+            raise WhitecapError("camera.aspect", f"must be in [0.05, 20], got {self.aspect}")
 
     @property
     def altitude(self) -> float:

@@ -4,6 +4,7 @@ entry-point group (a class or factory that returns an object with `name` and `re
 from importlib import import_module
 from importlib.metadata import entry_points
 
+from whitecap.errors import WhitecapError
 from whitecap.render.base import Renderer
 
 GROUP = "whitecap.renderers"
@@ -19,7 +20,7 @@ def available() -> dict[str, str]:
 def load_renderer(name: str) -> Renderer:
     names = available()
     if name not in names:
-        raise ValueError(f"renderer: unknown renderer {name!r}; available: {', '.join(sorted(names))}")
+        raise WhitecapError("renderer", f"unknown renderer {name!r}; available: {', '.join(sorted(names))}")
     module, _, attribute = names[name].partition(":")
     factory = getattr(import_module(module), attribute)
     renderer = factory()

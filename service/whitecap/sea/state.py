@@ -33,22 +33,28 @@ class SeaState(BaseModel):
         validate_by_alias=True, validate_by_name=True, serialize_by_alias=True,
     )
 
-    spectrum: SpectrumName = "jonswap"
-    wind_speed: float | None = Field(None, ge=0.0, le=60.0, description="U10, m/s; 0 is a calm sea")
-    wind_direction: float = Field(0.0, description="degrees the wind blows towards: 0 = +x, 90 = +y")
-    fetch: float | None = Field(None, ge=10.0, le=1e7, description="m")
-    depth: float | None = Field(None, ge=0.1, le=1e5, description="m; None is infinitely deep")
-    hs_input: float | None = Field(None, alias="hs", ge=1e-6, le=30.0, description="target Hs, m")
-    tp_input: float | None = Field(None, alias="tp", ge=0.1, le=100.0, description="peak period, s")
-    gamma: float = Field(3.3, ge=1.0, le=7.0, description="JONSWAP peak enhancement")
-    beaufort: float | None = Field(None, ge=0.0, le=12.0, description="U10 = 0.836 B^1.5")
-    douglas: int | None = Field(None, ge=0, le=9, description="target Hs from the Douglas degree")
-    spreading: SpreadingName = "donelan-banner"
-    swell: float = Field(0.0, ge=0.0, le=1.0, description="Horvath's swell ξ")
-    phillips_amplitude: float = Field(PHILLIPS_AMPLITUDE, ge=0.0, le=1.0, description="Phillips A")
-    small_wave_cutoff: float = Field(0.0, ge=0.0, le=1e3, description="l, m: exp(−k²l²)")
-    capillary: bool = False
-    loop_period: float | None = Field(None, ge=1.0, le=1e7, description="s; grid code quantises ω")
+    spectrum: SpectrumName = Field("jonswap", description="shape of the wave spectrum")
+    wind_speed: float | None = Field(None, ge=0.0, le=60.0, description="wind speed U10, m/s; 0 is a calm sea")
+    wind_direction: float = Field(0.0, description="direction the wind blows towards, degrees: 0 = +x, 90 = +y")
+    fetch: float | None = Field(None, ge=10.0, le=1e7, description="distance the wind has blown over water, m")
+    depth: float | None = Field(None, ge=0.1, le=1e5, description="water depth, m")
+    hs_input: float | None = Field(None, alias="hs", ge=1e-6, le=30.0,
+                                   description="significant wave height Hs the sea is scaled to, m")
+    tp_input: float | None = Field(None, alias="tp", ge=0.1, le=100.0,
+                                   description="peak period, s (with hs or douglas)")
+    gamma: float = Field(3.3, ge=1.0, le=7.0, description="JONSWAP peak enhancement γ")
+    beaufort: float | None = Field(None, ge=0.0, le=12.0,
+                                   description="wind as a Beaufort number, U10 = 0.836 B^1.5 (instead of wind_speed)")
+    douglas: int | None = Field(None, ge=0, le=9, description="wave height as a Douglas sea degree (instead of hs)")
+    spreading: SpreadingName = Field("donelan-banner", description="directional spreading function")
+    swell: float = Field(0.0, ge=0.0, le=1.0, description="Horvath's swell parameter ξ, from 0 (wind sea) to 1")
+    phillips_amplitude: float = Field(PHILLIPS_AMPLITUDE, ge=0.0, le=1.0,
+                                      description="amplitude A of the Phillips spectrum")
+    small_wave_cutoff: float = Field(0.0, ge=0.0, le=1e3,
+                                     description="length l below which waves fade as exp(−k²l²), m")
+    capillary: bool = Field(False, description="surface tension in the dispersion relation")
+    loop_period: float | None = Field(None, ge=1.0, le=1e7,
+                                      description="period after which the sea repeats, s (quantises ω)")
     table: Table | None = Field(None, description="(ω rad/s, S m²·s/rad) pairs for spectrum='table'")
 
     @field_validator("table")
