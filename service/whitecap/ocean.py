@@ -6,6 +6,7 @@ from typing import Any
 import numpy as np
 
 from whitecap.backend import Backend
+from whitecap.errors import WhitecapError
 from whitecap.foam import FoamClock
 from whitecap.plan import OceanPlan, build_plan
 from whitecap.report import SeaReport, sea_report
@@ -99,9 +100,9 @@ class Ocean:
         wanted = parse_outputs(outputs)
         chosen = tuple(range(len(self.plan.cascades))) if cascades is None else tuple(cascades)
         if not np.isfinite(t):
-            raise ValueError(f"t must be a finite time in seconds, got {t!r}")
+            raise WhitecapError("t", f"must be a finite time in seconds, got {t!r}")
         if any(not 0 <= c < len(self.plan.cascades) for c in chosen):
-            raise ValueError(f"cascades must be indices below {len(self.plan.cascades)}, got {chosen!r}")
+            raise WhitecapError("cascades", f"must be indices below {len(self.plan.cascades)}, got {chosen!r}")
         results = []
         for c in chosen:
             mix = self._advance_foam(c, t) if "foam" in wanted else None
@@ -136,4 +137,4 @@ def make_backend(name: str, plan: OceanPlan, device: str | None) -> Backend:
         from whitecap.opencl import OpenCLBackend
 
         return OpenCLBackend(plan, device)
-    raise ValueError(f"backend must be 'opencl' or 'reference', got {name!r}")
+    raise WhitecapError("backend", f"must be 'opencl' or 'reference', got {name!r}")

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from whitecap.errors import WhitecapError
 from whitecap.random import wave_normals
 from whitecap.sea import SeaState
 from whitecap.sea.dispersion import quantise
@@ -115,8 +116,8 @@ def _target_scale(sea: SeaState, raw_variance: float) -> float:
     if raw_variance <= 0.0:
         if target == 0.0:
             return 0.0
-        raise ValueError(
-            "hs: the grid holds none of this spectrum's energy, so the target Hs cannot be met; "
+        raise WhitecapError(
+            "sea.hs", "the grid holds none of this spectrum's energy, so the target Hs cannot be met; "
             "widen patch or raise size so the peak wavelength fits"
         )
     return target / raw_variance

@@ -5,6 +5,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from whitecap.errors import WhitecapError
+
 OUTPUTS = ("height", "displacement", "normal", "jacobian", "foam")
 Output = Literal["height", "displacement", "normal", "jacobian", "foam"]
 NormalsMethod = Literal["spectral", "finite-difference"]
@@ -36,15 +38,15 @@ class OceanSettings(BaseModel):
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    size: int = Field(256, ge=16, le=4096, description="samples per side N, a power of two")
+    size: int = Field(256, ge=16, le=4096, description="grid samples per side N, a power of two")
     patch: float = Field(1000.0, ge=0.01, le=1.0e6, description="side of the largest patch, m")
-    seed: int = Field(0, ge=0, lt=2**63)
-    chop: float = Field(1.0, ge=0.0, le=3.0, description="choppiness lambda")
-    cascades: int = Field(1, ge=1, le=4)
+    seed: int = Field(0, ge=0, lt=2**63, description="random seed of the wave amplitudes and phases")
+    chop: float = Field(1.0, ge=0.0, le=3.0, description="choppiness λ, the scale of the horizontal displacement")
+    cascades: int = Field(1, ge=1, le=4, description="number of patches, each 1+√19 times smaller than the last")
     cascade_patches: tuple[float, ...] | None = Field(
         None, description="explicit patch sides, largest first (overrides patch and cascades)"
     )
-    normals: NormalsMethod = "spectral"
+    normals: NormalsMethod = Field("spectral", description="how normals and the Jacobian are computed")
     foam: FoamSettings = FoamSettings()
 
     @field_validator("size")
@@ -78,5 +80,5 @@ def parse_outputs(outputs: str | tuple[str, ...] | list[str]) -> frozenset[str]:
     names = (outputs,) if isinstance(outputs, str) else tuple(outputs)
     unknown = [name for name in names if name not in OUTPUTS]
     if unknown or not names:
-        raise ValueError(f"outputs must be a non-empty subset of {OUTPUTS}, got {names!r}")
+        raise WhitecapError("outputs", f"must be a non-empty subset of {OUTPUTS}, got {names!r}")
     return frozenset(names)
