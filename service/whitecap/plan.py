@@ -117,7 +117,7 @@ def _target_scale(sea: SeaState, raw_variance: float) -> float:
         if target == 0.0:
             return 0.0
         raise WhitecapError(
-            "sea.hs", "the grid holds none of this spectrum's energy, so the target Hs cannot be met; "
+            "hs", "the grid holds none of this spectrum's energy, so the target Hs cannot be met; "
             "widen patch or raise size so the peak wavelength fits"
         )
     return target / raw_variance
