@@ -28,7 +28,13 @@ def repository_files() -> tuple[Path, ...]:
     except (OSError, subprocess.CalledProcessError):
         paths = [p for p in ROOT.rglob("*")
                  if not SKIPPED_DIRS & set(p.relative_to(ROOT).parts) and not p.name.endswith(".egg-info")]
-    return tuple(sorted(p for p in paths if p.is_file() and text_of(p) is not None))
+    return tuple(sorted(p for p in paths if p.is_file() and not in_virtual_environment(p) and text_of(p) is not None))
+
+
+def in_virtual_environment(path: Path) -> bool:
+    """Under a top-level virtual environment (.venv is ignored, but others may not be)."""
+    parts = path.relative_to(ROOT).parts
+    return len(parts) > 1 and (ROOT / parts[0] / "pyvenv.cfg").is_file()
 
 
 @cache
