@@ -24,9 +24,15 @@ export class Overlay {
       `Hs       ${fixed(hs, 2)} m`,
       `altitude ${fixed(camera.position[2], 1)} m`,
       `position ${fixed(camera.position[0], 0)}, ${fixed(camera.position[1], 0)} m`,
-      `cascades ${shown.join(',') || '–'} of ${total}  (${mode})`,
+      `${cascadeLine(shown, total)}  (${mode})`,
     ].join('\n');
   }
+}
+
+// How many of the service's cascades are drawn, and which: "cascades 2 of 3 drawn: #0 #1".
+export function cascadeLine(shown, total) {
+  const which = shown.length ? `: ${shown.map((c) => `#${c}`).join(' ')}` : '';
+  return `cascades ${shown.length} of ${total} drawn${which}`;
 }
 
 export function showError(element, message) {
