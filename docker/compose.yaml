@@ -14,7 +14,8 @@ services:
       WHITECAP_TOKEN: ${WHITECAP_TOKEN:-}
     volumes:
       - ./config:/config:ro     # put whitecap.toml ([sea] and [ocean] tables) here
-    # For host processes to read the --shm ring, share the host's IPC namespace instead:
+    # For host processes to read the --shm ring, share the host's IPC namespace instead; the ring is
+    # created mode 0600 by the image's user, uid 10001, so read it on the host as that uid:
     # ipc: host
     shm_size: "1gb"
     healthcheck:
