@@ -20,6 +20,7 @@ from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 TABLES: dict[str, type[BaseModel]] = {"sea": SeaState, "ocean": OceanSettings}
+DEFAULT_SPECTRUM: str = SeaState.model_fields["spectrum"].default
 
 # The inputs each spectrum takes when a configuration does not give them: a fresh breeze (Beaufort 5),
 # over 100 km of fetch for the fetch-limited spectra.
@@ -60,7 +61,7 @@ class OceanConfig:
 
 def default_sea(given: Mapping[str, Any]) -> dict[str, Any]:
     """The given sea fields, completed with the inputs their spectrum takes by default."""
-    spectrum = given.get("spectrum", SeaState.model_fields["spectrum"].default)
+    spectrum = given.get("spectrum", DEFAULT_SPECTRUM)
     defaults = dict(SEA_DEFAULTS.get(spectrum, {}))
     for name, value in given.items():
         for displaced in DISPLACES.get(name, ()) if value is not None else ():
@@ -98,7 +99,7 @@ def _fields(model: type[BaseModel], path: tuple[str, ...] = ()) -> Iterator[tupl
 
 
 def _default_text(table: str, path: tuple[str, ...], info: FieldInfo) -> str:
-    value = SEA_DEFAULTS["jonswap"].get(path[-1], info.default) if table == "sea" else info.default
+    value = SEA_DEFAULTS[DEFAULT_SPECTRUM].get(path[-1], info.default) if table == "sea" else info.default
     if value is None:
         return UNSET.get(path[-1], "none")
     if isinstance(value, bool):
