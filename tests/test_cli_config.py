@@ -85,3 +85,15 @@ def test_a_bake_from_one_wind_flag_runs_and_records_the_default_fetch(tmp_path, 
     parameters = json.loads((out / "manifest.json").read_text())["parameters"]
     assert (parameters["sea"]["wind_speed"], parameters["sea"]["fetch"]) == (10.0, FETCH)
     assert parameters["ocean"]["foam"]["decay"] == 2.0
+
+
+@pytest.mark.parametrize("text, message", [
+    ("sea = 3\n", "config: sea in .* must be a table"),
+    ("[ocean.foam]\ndecai = 2.0\n", r"ocean\.foam\.decai: Extra inputs are not permitted"),
+    ("[waves]\nhs = 2.0\n", r"config: unknown table \[waves\]"),
+])
+def test_a_config_file_mistake_names_the_key(text, message, tmp_path):
+    config = tmp_path / "ocean.toml"
+    config.write_text(text)
+    with pytest.raises(WhitecapError, match=message):
+        sea_of(["--config", str(config)])

@@ -170,6 +170,9 @@ def _read_toml(path: Path) -> dict[str, Any]:
     unknown = sorted(set(data) - set(TABLES))
     if unknown:
         raise WhitecapError("config", f"unknown table [{unknown[0]}] in {path}; allowed: [sea], [ocean]")
+    loose = [name for name, value in data.items() if not isinstance(value, dict)]
+    if loose:
+        raise WhitecapError("config", f"{loose[0]} in {path} must be a table: [{loose[0]}] with one key per field")
     return data
 
 
