@@ -12,7 +12,8 @@ TILE = [
     ("t=inf", "query.t"), ("t=soon", "query.t"), ("format=gif", "query.format"), ("dtype=f64", "query.dtype"),
     ("x=32", "query.x"), ("y=-1", "query.y"), ("w=0", "query.w"), ("h=33", "query.h"), ("cascade=2", "query.cascade"),
     ("cascade=9", "query.cascade"), ("w=6&lod=2", "query.w"), ("colour=red", "query.colour"),
-    ("config=0123456789abcdef", "query.config"),
+    ("config=0123456789abcdef", "query.config"), ("t=1e308", "query.t"), ("t=4e16", "query.t"),
+    ("t=-1.0000001e9", "query.t"),
 ]
 QUERY = [
     (b"not json", "body"), (b"{}", "body.points"), (b'{"points": []}', "body.points"),
@@ -20,13 +21,17 @@ QUERY = [
     (b'{"points": [[1, 2]], "t": "later"}', "body.t"), (b'{"points": [[1, 2]], "t": NaN}', "body.t"),
     (b'{"points": [[1, 2]], "radius": 3}', "body.radius"), (b'{"points": [[1, 2e9]]}', "body.points.0.1"),
     (json.dumps({"points": [[0.0, 0.0]] * 10_001}).encode(), "body.points"),
+    (b'{"points": [[true, "3"]]}', "body.points.0.0"), (b'{"points": [[1, 2]], "t": "5"}', "body.t"),
+    (b'{"points": [[1, 2]], "t": 1e19}', "body.t"),
 ]
 SEA = [({"spectrum": "jonswap", "wind_speed": -3, "fetch": 1e4}, "body.wind_speed"),
        ({"spectrum": "waves"}, "body.spectrum"),
        ({"spectrum": "jonswap", "hs": 2, "tp": 8, "colour": 1}, "body.colour"),
        ([1, 2], "body")]
 CLOCK = [({"rate": -1}, "body.rate"), ({"rate": 1e9}, "body.rate"), ({"t": "x"}, "body.t"),
-         ({"paused": "maybe"}, "body.paused"), ({"speed": 2}, "body.speed")]
+         ({"paused": "maybe"}, "body.paused"), ({"speed": 2}, "body.speed"), ({"rate": False}, "body.rate"),
+         ({"rate": "2"}, "body.rate"), ({"t": "5"}, "body.t"), ({"paused": 1}, "body.paused"),
+         ({"t": 1e308}, "body.t"), ({"t": -4e16}, "body.t")]
 
 
 def assert_names(response: httpx.Response, field: str, status: range = range(400, 500)) -> None:
@@ -107,6 +112,10 @@ def _rejected(url: str, message: str | bytes) -> tuple[int, dict]:
     ('{"type": "subscribe", "channels": ["salinity"]}', 4422, "message.channels"),
     ('{"type": "subscribe", "channels": []}', 4422, "message.channels"),
     ('{"type": "subscribe", "channels": ["height"], "rate": 1000}', 4422, "message.rate"),
+    ('{"type": "subscribe", "channels": ["height"], "rate": 1e-300}', 4422, "message.rate"),
+    ('{"type": "subscribe", "channels": ["height"], "rate": false}', 4422, "message.rate"),
+    ('{"type": "subscribe", "channels": ["height"], "rate": "30"}', 4422, "message.rate"),
+    ('{"type": "subscribe", "channels": ["height"], "lod": true}', 4422, "message.lod"),
     ('{"type": "subscribe", "channels": ["height"], "cascades": [5]}', 4422, "message.cascades"),
     ('{"type": "subscribe", "channels": ["height"], "lod": 9}', 4422, "message.lod"),
     ('{"type": "subscribe", "channels": ["height"], "volume": 3}', 4422, "message.volume"),

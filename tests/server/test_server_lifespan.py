@@ -1,5 +1,5 @@
 """The OpenCL context, worker thread and ring live exactly as long as the app's lifespan; `serve`
-refuses bad settings with exit 2 and one line; docker/ stays in step with .ci/run."""
+refuses bad settings with exit 2 and one line (docker/ is tested in tests/test_docker.py)."""
 
 import asyncio
 import re
@@ -12,7 +12,6 @@ import httpx
 import pytest
 import pyopencl as cl
 import uvicorn
-import yaml
 from service_process import free_port
 
 from whitecap import cli
@@ -52,10 +51,14 @@ def test_the_lifespan_opens_and_closes_the_context_the_worker_and_the_ring(devic
         assert info["report"]["tp"] == 7.0 and info["limits"]["max_points"] == 10_000
         paths = httpx.get(url + "/openapi.json").json()["paths"]
         assert {"/v1/health", "/v1/info", "/v1/sea", "/v1/clock", "/v1/tiles/{channel}", "/v1/query"} <= set(paths)
-        assert httpx.get(url + "/docs").status_code == 200
+        docs = httpx.get(url + "/docs")
+        assert docs.status_code == 200 and "//" not in docs.text.replace("http://", "").replace("https://", "")
+        scripts = re.findall(r'(?:src|href)="([^"]+)"', docs.text)
+        assert scripts and all(s.startswith("/docs/assets/") for s in scripts), scripts  # no CDN
+        assert all(httpx.get(url + s).status_code == 200 for s in scripts)
         viewer = httpx.get(url + "/viewer", follow_redirects=True)
         assert viewer.status_code == 200 and viewer.headers["content-type"].startswith("text/html")
-        assert Path("/dev/shm", name).exists() and len(compute_threads()) == 1
+        assert Path("/dev/shm", name).exists() and len(compute_threads()) == 2  # live and archive
     finally:
         server.should_exit = True
         thread.join(timeout=60)
@@ -70,7 +73,7 @@ def test_viewer_serves_a_folder_or_a_placeholder(tmp_path):
 
     async def fetch(viewer: Path) -> httpx.Response:
         app = create_app(config, ServiceOptions(viewer=viewer))  # /viewer needs no lifespan
-        async with httpx.AsyncClient(transport=httpx.ASGITransport(app), base_url="http://test") as client:
+        async with httpx.AsyncClient(transport=httpx.ASGITransport(app), base_url="http://127.0.0.1") as client:
             return await client.get("/viewer/", follow_redirects=True)
 
     assert "ocean viewer" in asyncio.run(fetch(tmp_path)).text
@@ -87,7 +90,7 @@ def test_bad_settings_exit_2_with_one_line_naming_the_field(capsys, monkeypatch)
     def must_not_start(*args: object, **kwargs: object) -> None:
         raise AssertionError("serve started although its settings are bad")
 
-    monkeypatch.setattr(uvicorn, "run", must_not_start)
+    monkeypatch.setattr(uvicorn.Server, "run", must_not_start)
     cases = [(["--size", "2048"], "ocean.size"), (["--shm-channels", "salinity"], "shm_channels"),
              (["--shm", "a/b"], "shm"), (["--port", "70000"], "port"), (["--max-rate", "0"], "max_rate"),
              (["--fps", "-1"], "fps")]
@@ -101,22 +104,3 @@ def test_bad_settings_exit_2_with_one_line_naming_the_field(capsys, monkeypatch)
         assert code == 2 and err.startswith("whitecap: error: shm:") and err.count("\n") == 1
     finally:
         Path("/dev/shm", stale).unlink()
-
-
-def test_docker_installs_what_ci_installs_and_checks_health():
-    ci = (REPO / ".ci" / "run").read_text()
-    dockerfile = (REPO / "docker" / "Dockerfile").read_text()
-    steps = [re.search(pattern, ci) for pattern in (r"python3 -m venv \.venv", r"\.venv/bin/pip install [^&\n]*")]
-    assert all(steps), ".ci/run no longer has the install steps this test follows"
-    run = next(line for line in dockerfile.splitlines() if "pip install" in line and not line.startswith("#"))
-    assert all(step.group(0).strip() in run for step in steps), run
-    cmd = re.search(r"^CMD (\[.*\])$", dockerfile, re.M)
-    assert cmd and yaml.safe_load(cmd.group(1))[:4] == ["whitecap", "serve", "--host", "0.0.0.0"]
-    compose = yaml.safe_load((REPO / "docker" / "compose.yaml").read_text())["services"]["whitecap"]
-    assert compose["build"]["dockerfile"] == "docker/Dockerfile"
-    assert "/v1/health" in " ".join(compose["healthcheck"]["test"]) and "/v1/health" in dockerfile
-    assert compose["command"][:4] == ["whitecap", "serve", "--host", "0.0.0.0"]
-    config = compose["command"][compose["command"].index("--config") + 1]
-    mount = next(v for v in compose["volumes"] if v.endswith(":/config:ro"))
-    local = REPO / "docker" / mount.split(":")[0] / Path(config).name
-    assert load_config(local).ocean.size >= 16

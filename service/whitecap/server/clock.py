@@ -1,8 +1,11 @@
-"""The simulation clock every consumer shares: sim time = anchor + rate * (wall time since the anchor)."""
+"""The simulation clock every consumer shares: sim time = anchor + rate * (wall time since the anchor),
+held at +-T_MAX once it gets there (the engine's range of time)."""
 
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+
+from whitecap.limits import T_MAX
 
 
 @dataclass(frozen=True)
@@ -23,7 +26,7 @@ class SimClock:
     def now(self) -> float:
         if self.paused:
             return self._anchor_t
-        return self._anchor_t + self.rate * (self._wall() - self._anchor_wall)
+        return min(self._anchor_t + self.rate * (self._wall() - self._anchor_wall), T_MAX)
 
     def state(self) -> ClockState:
         return ClockState(self.now(), self.paused, self.rate, self.version)

@@ -3,8 +3,11 @@
 import argparse
 import ipaddress
 import os
+import socket
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pydantic import ValidationError
 
@@ -12,6 +15,9 @@ from whitecap.config import ConfigError, add_config_options, config_from_args, d
 from whitecap.runtime import choose_device
 from whitecap.server.options import Limits, ServiceOptions
 from whitecap.settings import parse_outputs
+
+if TYPE_CHECKING:
+    from whitecap.server.service import Service
 
 LIMIT_PREFIX = "limit_"  # one underscore: config_from_args reads "table__field" dests
 
@@ -22,7 +28,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--host", default="127.0.0.1", help="address to bind (default 127.0.0.1)")
     group.add_argument("--port", type=int, default=8000, help="TCP port (default 8000)")
     group.add_argument("--token", default=os.environ.get("WHITECAP_TOKEN") or None,
-                       help="bearer token that PUT /v1/sea and PUT /v1/clock need (default: $WHITECAP_TOKEN)")
+                       help="bearer token that every PUT needs (default: $WHITECAP_TOKEN; prefer it or "
+                            "--token-file, since other users see a command line)")
+    group.add_argument("--token-file", type=Path, metavar="PATH", help="read the token from this file")
     group.add_argument("--device", help="OpenCL device (see `whitecap info`)")
     group.add_argument("--backend", choices=("opencl", "reference"), default="opencl")
     group.add_argument("--fps", type=float, default=30.0, help="frames per second of the shm ring (default 30)")
@@ -31,7 +39,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--shm-channels", default="height,displacement,normal,foam",
                        help="channels in the ring, comma separated (default height,displacement,normal,foam)")
     group.add_argument("--cors-origin", action="append", default=[], metavar="ORIGIN",
-                       help="allow this browser origin (repeatable; default none)")
+                       help="allow this browser origin, for HTTP and WebSocket (repeatable; default none)")
+    group.add_argument("--allow-host", action="append", default=[], metavar="NAME",
+                       help="serve requests whose Host is NAME (repeatable; addresses and localhost always; "
+                            "'*': any)")
     group.add_argument("--viewer", type=Path, help="folder served at /viewer (default clients/web)")
     group.add_argument("--log-level", default="info", choices=("critical", "error", "warning", "info", "debug"))
     limits = parser.add_argument_group("limits")
@@ -49,12 +60,48 @@ def options_from_args(args: argparse.Namespace) -> ServiceOptions:
         raise ConfigError(f"shm_channels: {error}") from None
     try:
         return ServiceOptions(
-            host=args.host, port=args.port, token=args.token, device=args.device, backend=args.backend, fps=args.fps,
-            shm=args.shm, shm_slots=args.shm_slots, shm_channels=channels, cors_origins=tuple(args.cors_origin),
-            viewer=args.viewer, limits=Limits(**limits),
+            host=args.host, port=args.port, token=_token(args), device=args.device, backend=args.backend,
+            fps=args.fps, shm=args.shm, shm_slots=args.shm_slots, shm_channels=channels,
+            cors_origins=tuple(args.cors_origin), allowed_hosts=tuple(args.allow_host), viewer=args.viewer,
+            limits=Limits(**limits),
         )
     except ValidationError as error:  # one line naming the flag's field, as config errors do
         raise ConfigError(describe_validation_error(error)) from None
+
+
+def _token(args: argparse.Namespace) -> str | None:
+    if args.token_file is None:
+        return args.token
+    try:
+        return args.token_file.read_text().strip() or None
+    except OSError as error:
+        raise ConfigError(f"token_file: cannot read {args.token_file}: {error.strerror}") from None
+
+
+def listen(host: str, port: int) -> socket.socket:
+    """The service's socket, bound here so that a port in use is one line rather than uvicorn's exit."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    try:
+        return socket.create_server((host, port), family=family)
+    except OSError as error:
+        raise ConfigError(f"port: cannot listen on {host}:{port}: {error.strerror or error}; choose another "
+                          "--port or stop what holds it") from None
+
+
+def _url(host: str, port: int) -> str:
+    shown = "127.0.0.1" if host in ("0.0.0.0", "::", "") else host
+    return f"http://[{shown}]:{port}" if ":" in shown else f"http://{shown}:{port}"
+
+
+def announce(url: str) -> "Callable[[Service], None]":
+    def ready(service: "Service") -> None:
+        ring = service.ring
+        lines = [f"whitecap serve: {service.device_label()} ({service.options.backend})",
+                 f"  viewer  {url}/viewer/", f"  API     {url}/docs",
+                 f"  shm     {'/dev/shm/' + ring.name if ring is not None else 'off (--shm NAME)'}"]
+        print("\n".join(lines), flush=True)
+
+    return ready
 
 
 def _is_loopback(host: str) -> bool:
@@ -68,6 +115,7 @@ def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from whitecap.server.app import create_app
+    from whitecap.server.protocol import ServiceProtocol
 
     config = config_from_args(args)
     options = options_from_args(args)
@@ -83,7 +131,12 @@ def run(args: argparse.Namespace) -> int:
     if not _is_loopback(options.host) and options.token is None:
         print(f"whitecap: warning: listening on {options.host} without --token: anyone who can reach it may "
               "change the sea and the clock", file=sys.stderr)
+    sock = listen(options.host, options.port)
+    app = create_app(config, options, on_ready=announce(_url(options.host, sock.getsockname()[1])))
     # permessage-deflate off: float frames barely compress, and zlib on the event loop would stall it.
-    uvicorn.run(create_app(config, options), host=options.host, port=options.port, ws="websockets-sansio",
-                ws_per_message_deflate=False, log_level=args.log_level, lifespan="on", timeout_graceful_shutdown=5)
-    return 0
+    server = uvicorn.Server(uvicorn.Config(
+        app, http=ServiceProtocol, ws="websockets-sansio", ws_per_message_deflate=False, log_level=args.log_level,
+        lifespan="on", timeout_graceful_shutdown=5, limit_concurrency=options.limits.max_connections,
+        timeout_keep_alive=options.limits.keep_alive))
+    server.run(sockets=[sock])
+    return 0 if server.started else 1  # a lifespan that failed has logged its traceback

@@ -2,11 +2,16 @@
 consumers want (stream subscribers, the shared-memory ring, requests for "now"), published to all."""
 
 import asyncio
+import contextlib
 import itertools
 import logging
 import math
 import time
+from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass, field
+
+from whitecap.errors import WhitecapError
 
 from whitecap.server.clock import SimClock
 from whitecap.server.ring import ShmRing
@@ -14,6 +19,9 @@ from whitecap.server.simulation import Demand, SimFrame, Simulation, covers, mer
 from whitecap.server.stream import Mailbox, View, encode_frame
 
 log = logging.getLogger("whitecap.server")
+NOW_STALE_S = 0.1  # a "now" request takes the latest frame only when it is younger than this and one tick
+NOW_WAIT_S = 10.0  # a "now" request the loop has not answered by then gets a 503 and frees its slot
+STALLED_AFTER_S = 2.0  # with consumers, no tick for this long (and five tick periods) is a stalled loop
 
 
 @dataclass(eq=False)
@@ -37,8 +45,10 @@ class Subscriber:
 
 class LiveLoop:
     def __init__(self, sim: Simulation, clock: SimClock, max_rate: float, ring: ShmRing | None = None,
-                 ring_channels: tuple[str, ...] = (), ring_rate: float = 30.0) -> None:
+                 ring_channels: tuple[str, ...] = (), ring_rate: float = 30.0,
+                 sea_notice: Callable[[], dict] | None = None) -> None:
         self.sim, self.clock, self.max_rate = sim, clock, max_rate
+        self.sea_notice, self._announced = sea_notice, sim.sea_version
         self.ring, self.ring_channels, self.ring_rate = ring, ring_channels, ring_rate
         self.subscribers: dict[int, Subscriber] = {}
         self.latest: SimFrame | None = None
@@ -51,6 +61,9 @@ class LiveLoop:
         self._next_index = 0
         self._task: asyncio.Task | None = None
         self.errors = 0
+        self.last_error: tuple[float, str] | None = None  # (monotonic time, what failed)
+        self._ticks: deque[float] = deque(maxlen=512)  # when recent ticks ended, monotonic
+        self._progress = time.monotonic()  # the last tick, or the moment the loop went idle or woke
 
     # consumers
 
@@ -62,6 +75,7 @@ class LiveLoop:
 
     def change(self, subscriber: Subscriber, view: View, rate: float) -> None:
         subscriber.view, subscriber.rate, subscriber.last_index = view, rate, -1
+        subscriber.last_sent_at = -math.inf  # its next frame is the next tick's
         self.wake()
 
     def remove(self, subscriber: Subscriber) -> None:
@@ -72,6 +86,16 @@ class LiveLoop:
         for subscriber in self.subscribers.values():
             subscriber.mailbox.put_text(message)
         self.wake()
+
+    def announce_sea(self) -> None:
+        """The sea notice, once per sea version and before any frame of that version."""
+        version = self.sim.sea_version
+        if version > self._announced and self.sea_notice is not None:
+            self._announced = version
+            for subscriber in self.subscribers.values():
+                subscriber.mailbox.withdraw_frame()  # texts go first: an old sea's frame must not follow
+                subscriber.last_sent_at = -math.inf
+            self.broadcast(self.sea_notice())
 
     def wake(self) -> None:
         self._wake.set()
@@ -84,7 +108,11 @@ class LiveLoop:
         future: asyncio.Future = asyncio.get_running_loop().create_future()
         self._waiting.append((demand, future))
         self.wake()
-        return await future
+        try:
+            return await asyncio.wait_for(future, NOW_WAIT_S)
+        except TimeoutError:
+            raise WhitecapError(None, f"the live loop made no frame within {NOW_WAIT_S:g} s; see /v1/health",
+                                503) from None
 
     # the loop
 
@@ -105,7 +133,7 @@ class LiveLoop:
             return False
         if self.clock.paused:
             return latest.t == self.clock.now()
-        return time.monotonic() - self._latest_wall < 1.0 / self.tick_rate
+        return time.monotonic() - self._latest_wall < min(1.0 / self.tick_rate, NOW_STALE_S)
 
     def start(self) -> None:
         self._task = asyncio.create_task(self._run(), name="whitecap-live-loop")
@@ -126,12 +154,29 @@ class LiveLoop:
                 progressed = await self._step()
             except Exception as error:  # one failed tick must not stop the service
                 self.errors += 1
+                self.last_error = (time.monotonic(), f"{type(error).__name__}: {error}"[:300])
                 log.exception("live tick failed")
                 self._fail_waiting(error)
-                await asyncio.sleep(1.0 / self.max_rate)
+                await self._sleep_until(time.monotonic() + 1.0 / self.max_rate)
                 continue
             if not progressed:
+                self._progress = time.monotonic()
                 await self._wake.wait()
+                self._progress = time.monotonic()
+
+    async def _sleep_until(self, deadline: float) -> None:
+        """Until the deadline or a wake(), whichever comes first."""
+        with contextlib.suppress(TimeoutError):
+            await asyncio.wait_for(self._wake.wait(), max(0.0, deadline - time.monotonic()))
+
+    def _next_tick(self) -> float:
+        """Now for a waiting request or a new subscriber, else one tick period after the last; never
+        sooner than the highest rate allows."""
+        soonest = self._last_start + 1.0 / self.max_rate
+        urgent = self._waiting or any(s.last_index < 0 for s in self.subscribers.values())
+        if urgent or not (self.subscribers or self.ring):
+            return soonest
+        return max(soonest, self._last_start + 1.0 / self.tick_rate)
 
     async def _step(self) -> bool:
         demand = self.demand()
@@ -139,13 +184,9 @@ class LiveLoop:
             return False
         if self._current(demand) and self.clock.paused:
             return await self._resend_latest()
-        if self.subscribers or self.ring:
-            delay = self._last_start + 1.0 / self.tick_rate - time.monotonic()
-            if delay > 0.0:
-                await asyncio.sleep(delay)
-                demand = self.demand()
-                if not demand:
-                    return False
+        if time.monotonic() < self._next_tick():
+            await self._sleep_until(self._next_tick())
+            return True  # look again: the wake may have changed what is due
         self._last_start = now = time.monotonic()
         tick = 1.0 / self.tick_rate
         due = [s for s in self.subscribers.values() if s.due(now, tick)]
@@ -153,6 +194,8 @@ class LiveLoop:
         self._next_index += 1
         frame, messages = await self.sim.call(self._compute, t, demand, index, {s.view for s in due})
         self.latest, self._latest_clock, self._latest_wall = frame, clock_version, time.monotonic()
+        self._ticks.append(self._latest_wall)
+        self._progress = self._latest_wall
         self._deliver(due, frame, messages, now)
         return True
 
@@ -177,6 +220,10 @@ class LiveLoop:
         return frame, _encode_views(frame, views)
 
     def _deliver(self, due: list[Subscriber], frame: SimFrame, messages: dict[View, bytes], now: float) -> None:
+        if frame.sea_version > self._announced:
+            self.announce_sea()
+        if frame.sea_version < self._announced:
+            due = []  # computed before the sea change whose notice has gone out: the next tick's is new
         for subscriber in due:
             if subscriber.view in messages and subscriber.id in self.subscribers:
                 subscriber.mailbox.put_frame(messages[subscriber.view])
@@ -199,6 +246,31 @@ class LiveLoop:
             if not future.done():
                 future.set_exception(error)
         self._waiting = []
+
+    def health(self) -> dict:
+        """What a monitor needs to see a stalled or failing loop: 'ok', 'stalled', 'failing' or 'stopped'."""
+        now = time.monotonic()
+        busy = bool(self.subscribers or self.ring or self._waiting)
+        last_tick = self._ticks[-1] if self._ticks else None
+        allowance = max(STALLED_AFTER_S, 5.0 / self.tick_rate)
+        if self._task is None or self._task.done():
+            status = "stopped"
+        elif self.last_error is not None and (last_tick is None or self.last_error[0] > last_tick):
+            status = "failing"
+        elif busy and now - self._progress > allowance:
+            status = "stalled"
+        else:
+            status = "ok"
+        return {
+            "status": status,
+            "ticks_last_second": sum(1 for at in self._ticks if now - at <= 1.0),
+            "tick_rate": self.tick_rate if (self.subscribers or self.ring) else 0.0,
+            "last_tick_age": None if last_tick is None else round(now - last_tick, 3),
+            "waiting": len(self._waiting),
+            "errors": self.errors,
+            "last_error": None if self.last_error is None else {
+                "age": round(now - self.last_error[0], 3), "error": self.last_error[1]},
+        }
 
     def stats(self) -> dict:
         latest = self.latest

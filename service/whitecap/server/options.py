@@ -21,6 +21,8 @@ class Limits(BaseModel):
     max_pending: int = Field(32, ge=1, le=4096, description="most tile and query computations waiting")
     max_body_bytes: int = Field(4 << 20, ge=1024, description="largest request body, bytes")
     max_clock_rate: float = Field(64.0, ge=0.0, le=1.0e4, description="fastest simulation clock, sim s per s")
+    max_connections: int = Field(256, ge=1, le=65536, description="most open connections; more are answered 503")
+    keep_alive: float = Field(5.0, gt=0.0, le=600.0, description="seconds an idle keep-alive connection stays open")
 
 
 class ServiceOptions(BaseModel):
@@ -36,6 +38,7 @@ class ServiceOptions(BaseModel):
     shm_slots: int = Field(4, ge=2, le=64)
     shm_channels: tuple[Output, ...] = ("height", "displacement", "normal", "foam")
     cors_origins: tuple[str, ...] = ()
+    allowed_hosts: tuple[str, ...] = ()  # Host names served besides addresses and localhost; "*": any
     viewer: Path | None = None
     limits: Limits = Limits()
 

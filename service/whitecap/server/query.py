@@ -9,14 +9,15 @@ from dataclasses import dataclass
 from typing import Annotated
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, FiniteFloat
+from pydantic import BaseModel, ConfigDict, Field, Strict
 
 from whitecap.ocean import bilinear
+from whitecap.server.inputs import StrictSimTime
 from whitecap.server.simulation import SimFrame
 
 OUTPUTS = frozenset({"displacement", "normal"})
 FAR = 1.0e7  # m: beyond this float64 positions lose the millimetres the inversion works in
-Coordinate = Annotated[float, Field(ge=-FAR, le=FAR, allow_inf_nan=False)]
+Coordinate = Annotated[float, Strict(), Field(ge=-FAR, le=FAR, allow_inf_nan=False)]
 ITERATIONS = 24
 TOLERANCE = 1e-5  # m
 MIN_DETERMINANT = 0.05
@@ -25,7 +26,7 @@ MIN_DETERMINANT = 0.05
 class QueryBody(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    t: FiniteFloat | None = Field(None, description="sim time, s; omitted: now")
+    t: StrictSimTime | None = None
     points: list[tuple[Coordinate, Coordinate]] = Field(min_length=1, description="world (x, y), m")
 
 

@@ -2,17 +2,18 @@
 
 import asyncio
 import json
-import secrets
-import time
-from typing import Annotated
+from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Header, Query, Request, Response
-from pydantic import BaseModel, ConfigDict, Field, FiniteFloat
+from fastapi import APIRouter, Depends, Query, Request, Response
+from fastapi.responses import JSONResponse
+from pydantic import BaseModel, ConfigDict, StrictBool
 
+from whitecap.errors import WhitecapError
 from whitecap.opencl import CHANNELS
 from whitecap.sea import SeaState
 from whitecap.server import query, tiles
-from whitecap.server.errors import ApiError, field_error, from_value_error
+from whitecap.server.errors import with_prefix
+from whitecap.server.inputs import StrictRate, StrictSimTime
 from whitecap.server.service import Service
 from whitecap.server.simulation import SimFrame
 from whitecap.settings import Output
@@ -28,31 +29,33 @@ def service_of(request: Request) -> Service:
 ServiceDep = Annotated[Service, Depends(service_of)]
 
 
-def authorised(service: ServiceDep, authorization: Annotated[str | None, Header()] = None) -> None:
-    """Mutations need `Authorization: Bearer TOKEN` when the service was started with --token."""
-    token = service.options.token
-    if token is None:
-        return
-    scheme, _, given = (authorization or "").partition(" ")
-    if scheme.lower() != "bearer" or not secrets.compare_digest(given.strip().encode(), token.encode()):
-        raise ApiError(401, "header.authorization", "header.authorization: this change needs "
-                                                    "'Authorization: Bearer <token>' with the service's --token")
+class ErrorBody(BaseModel):
+    error: str
+    field: str | None
+    status: int
+
+
+def errors(*statuses: int) -> dict[int | str, dict[str, Any]]:
+    """The error answers of an operation, for the OpenAPI schema (422 FastAPI lists itself)."""
+    return {status: {"model": ErrorBody} for status in statuses}
+
+
+CHANGE = errors(400, 401, 413)  # every PUT: its Host, its token (--token), its body's size
+FRAME = errors(400, 429, 503)  # a computation: waiting for a slot, waiting for the live loop
 
 
 class ClockUpdate(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    t: FiniteFloat | None = Field(None, description="jump to this sim time, s")
-    paused: bool | None = None
-    rate: FiniteFloat | None = Field(None, ge=0.0, description="sim seconds per wall second")
+    t: StrictSimTime | None = None
+    paused: StrictBool | None = None
+    rate: StrictRate | None = None  # sim seconds per wall second
 
 
-@router.get("/health")
-async def health(service: ServiceDep) -> dict:
-    latest = service.live().latest
-    return {"status": "ok", "t": service.clock.now(), "frame": None if latest is None else latest.index,
-            "uptime": round(time.monotonic() - service.started, 3),
-            "subscribers": len(service.live().subscribers)}
+@router.get("/health", responses={503: {"description": "the live loop is stalled or failing"}})
+async def health(service: ServiceDep) -> JSONResponse:
+    body = service.health()
+    return JSONResponse(body, status_code=200 if body["status"] == "ok" else 503)
 
 
 @router.get("/info")
@@ -70,12 +73,12 @@ async def get_sea(service: ServiceDep) -> dict:
     return service.sea_state()
 
 
-@router.put("/sea", dependencies=[Depends(authorised)])
+@router.put("/sea", responses=CHANGE)
 async def put_sea(service: ServiceDep, sea: SeaState) -> dict:
     try:
         await service.replace_sea(sea)
-    except ValueError as error:
-        raise from_value_error(error, "body") from None
+    except WhitecapError as error:
+        raise with_prefix(error, "body") from None
     return service.sea_state()
 
 
@@ -84,25 +87,25 @@ async def get_clock(service: ServiceDep) -> dict:
     return service.clock_state()
 
 
-@router.put("/clock", dependencies=[Depends(authorised)])
+@router.put("/clock", responses=CHANGE)
 async def put_clock(service: ServiceDep, update: ClockUpdate) -> dict:
     if update.rate is not None and update.rate > service.limits.max_clock_rate:
-        raise field_error("body.rate", f"must be in [0, {service.limits.max_clock_rate}] "
-                                       f"(--max-clock-rate), got {update.rate}")
+        raise WhitecapError("body.rate", f"must be in [0, {service.limits.max_clock_rate}] "
+                                         f"(--max-clock-rate), got {update.rate}")
     service.clock.update(update.t, update.paused, update.rate)
     service.live().wake()
     return service.clock_state()
 
 
-@router.get("/tiles/{channel}", response_class=Response, responses={200: {"content": {
+@router.get("/tiles/{channel}", response_class=Response, responses={**FRAME, **errors(409, 413), 200: {"content": {
     "application/octet-stream": {}, "application/x-npy": {}, "image/x-exr": {}, "image/png": {}}}})
 async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.TileParams, Query()],
                request: Request) -> Response:
     region = tiles.resolve_region(params, service.sim.size, service.sim.cascade_count,
                                   service.limits.max_tile_samples)
     if params.config is not None and params.config != service.config_id():
-        raise field_error("query.config", f"the service now runs config {service.config_id()} "
-                                          f"(sea version {service.sim.sea_version}), not {params.config}", 409)
+        raise WhitecapError("query.config", f"the service now runs config {service.config_id()} "
+                                            f"(sea version {service.sim.sea_version}), not {params.config}", 409)
     etag = None
     if params.t is not None:
         etag = tiles.strong_etag(service.config_id(), channel, params.t, params, region)
@@ -153,12 +156,12 @@ def _tile_headers(service: Service, frame: SimFrame, channel: str, params: tiles
     }
 
 
-@router.post("/query")
+@router.post("/query", responses={**FRAME, **errors(413)})
 async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
     if len(body.points) > service.limits.max_points:
-        raise field_error("body.points", f"at most {service.limits.max_points} points per call "
-                                         f"(--max-points), got {len(body.points)}")
+        raise WhitecapError("body.points", f"at most {service.limits.max_points} points per call "
+                                           f"(--max-points), got {len(body.points)}")
     demand = {c: query.OUTPUTS for c in range(service.sim.cascade_count)}
     frame = await service.frame(body.t, demand)
-    content = await asyncio.to_thread(lambda: json.dumps(query.answer(frame, body.points)))
+    content = await asyncio.to_thread(lambda: json.dumps(query.answer(frame, body.points), allow_nan=False))
     return Response(content, media_type="application/json")

@@ -11,7 +11,7 @@ from whitecap.opencl import CHANNELS
 from whitecap.runtime import list_devices
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
-from whitecap.server.errors import ApiError
+from whitecap.errors import WhitecapError
 from whitecap.server.loop import LiveLoop
 from whitecap.server.options import ServiceOptions
 from whitecap.server.ring import RingGeometry, ShmRing
@@ -38,7 +38,8 @@ class Service:
                                     self.options.shm_slots)
             self.ring = ShmRing(name, geometry)
         self.loop = LiveLoop(self.sim, self.clock, self.limits.max_rate, self.ring, self.options.shm_channels,
-                             min(self.options.fps, self.limits.max_rate))
+                             min(self.options.fps, self.limits.max_rate),
+                             sea_notice=lambda: {"type": "sea", **self.sea_state()})
         self.loop.start()
 
     async def close(self) -> None:
@@ -63,14 +64,15 @@ class Service:
         version = self.sim.sea_version if version is None else version
         if version not in self._config_ids:
             key = {"config": self.sim.configs[version].as_dict(), "engine": self.sim.engine_identity()}
+            self._config_ids = {v: i for v, i in self._config_ids.items() if v in self.sim.configs}
             self._config_ids[version] = hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
         return self._config_ids[version]
 
     @asynccontextmanager
     async def _admitted(self) -> AsyncIterator[None]:
         if self._pending >= self.limits.max_pending:
-            raise ApiError(429, None, f"{self._pending} computations are already waiting (limit "
-                                      f"{self.limits.max_pending}, --max-pending); retry shortly")
+            raise WhitecapError(None, f"{self._pending} computations are already waiting (limit "
+                                      f"{self.limits.max_pending}, --max-pending); retry shortly", 429)
         self._pending += 1
         try:
             yield
@@ -82,11 +84,11 @@ class Service:
         async with self._admitted():
             if t is None:
                 return await self.live().frame_now(demand)
-            return await self.sim.call(self.sim.compute_at, t, demand)
+            return await self.sim.call_archive(self.sim.compute_at, t, demand)
 
     async def replace_sea(self, sea: SeaState) -> None:
         await self.sim.replace_sea(sea)
-        self.live().broadcast({"type": "sea", **self.sea_state()})
+        self.live().announce_sea()
 
     def sea_state(self) -> dict:
         return {"version": self.sim.sea_version, "config_id": self.config_id(),
@@ -98,13 +100,17 @@ class Service:
         return {"t": state.t, "paused": state.paused, "rate": state.rate, "version": state.version,
                 "frame": None if latest is None else latest.index, "frame_t": None if latest is None else latest.t}
 
+    def device_label(self) -> str:
+        backend = self.sim.ocean().backend
+        return backend.runtime.info.label if backend.name == "opencl" else "numpy float64 reference"
+
     def info(self) -> dict:
         ocean = self.sim.ocean()
         backend = ocean.backend
         return {
             "whitecap": self.sim.engine_identity()["whitecap"],
             "backend": backend.name,
-            "device": backend.runtime.info.label if backend.name == "opencl" else "numpy float64 reference",
+            "device": self.device_label(),
             "devices": [d.label for d in list_devices()],
             "config": self.config.as_dict(),
             "config_id": self.config_id(),
@@ -119,6 +125,13 @@ class Service:
                 "name": self.ring.name, "slots": self.ring.geometry.slots, "channels": self.ring.geometry.channels,
                 "bytes": self.ring.geometry.total_bytes, "rate": self.live().ring_rate},
         }
+
+    def health(self) -> dict:
+        loop = self.live()
+        latest, state = loop.latest, loop.health()
+        return {"status": state.pop("status"), "t": self.clock.now(), "frame": None if latest is None else latest.index,
+                "uptime": round(time.monotonic() - self.started, 3), "subscribers": len(loop.subscribers),
+                "loop": state}
 
     def stats(self) -> dict:
         return {**self.live().stats(), "compute": {**self.sim.stats, "outputs": dict(self.sim.computed)},

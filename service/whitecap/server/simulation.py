@@ -1,7 +1,7 @@
-"""The oceans of a running service and the one worker thread that touches them.
+"""The oceans of a running service, each with the one worker thread that touches it.
 
-Two oceans share the worker: `live` follows the shared clock forwards (its foam history stays warm)
-and `archive` answers requests at explicit times, so random-access tiles never reset the live foam.
+`live` follows the shared clock forwards (its foam history stays warm) and `archive` answers
+requests at explicit times, so random-access tiles never reset the live foam nor wait for it.
 Each explicit-time request computes exactly the outputs it names: two outputs that share an FFT
 pass round differently than one alone, and tiles must be the same bits in every process.
 """
@@ -24,6 +24,7 @@ from whitecap.sea import SeaState
 Demand = Mapping[int, frozenset[str]]  # cascade index -> outputs wanted of it
 T = TypeVar("T")
 ARCHIVE_CACHE = 8
+KEPT_VERSIONS = 8  # sea versions whose config a frame still in flight may name
 
 
 def merge(demands: Iterable[Demand]) -> dict[int, frozenset[str]]:
@@ -53,37 +54,98 @@ class SimFrame:
         return {cascade: frozenset(outputs) for cascade, outputs in self.fields.items()}
 
 
+class Lane:
+    """One worker thread and the ocean that only it touches."""
+
+    def __init__(self, name: str) -> None:
+        self.worker = ThreadPoolExecutor(1, thread_name_prefix=f"whitecap-compute-{name}")
+        self.ocean: Ocean | None = None
+        self.version = 0  # the sea version of `ocean`
+
+    async def call(self, fn: Callable[..., T], *args: Any) -> T:
+        return await asyncio.get_running_loop().run_in_executor(self.worker, fn, *args)
+
+    def swap(self, ocean: Ocean | None, version: int) -> None:
+        old, self.ocean, self.version = self.ocean, ocean, version
+        if old is not None:
+            old.close()
+
+
 class Simulation:
+    """The live ocean and the archive ocean compute on threads of their own, so that archive
+    requests at explicit times never hold up the live loop's next tick."""
+
     def __init__(self, config: OceanConfig, backend: str = "opencl", device: str | None = None) -> None:
         self.backend, self.device = backend, device
-        self.configs = {0: config}  # by sea version; configs[v] is set before sea_version becomes v
+        self.configs = {0: config}  # the last KEPT_VERSIONS, by sea version; set before sea_version is
         self.sea_version = 0
-        self.live: Ocean | None = None
-        self.archive: Ocean | None = None
         self.closed = False
-        self._worker: ThreadPoolExecutor | None = None
+        self._live: Lane | None = None
+        self._archive: Lane | None = None
+        self._changing = asyncio.Lock()  # one sea change at a time, each its own version
         self._cache: OrderedDict[tuple, dict[str, np.ndarray]] = OrderedDict()
         self.stats = {"live_frames": 0, "archive_frames": 0, "archive_hits": 0}
         self.computed: dict[str, int] = {}  # "cascade:output" -> live frames that computed it
 
+    @property
+    def live(self) -> Ocean | None:
+        return None if self._live is None else self._live.ocean
+
+    @property
+    def archive(self) -> Ocean | None:
+        return None if self._archive is None else self._archive.ocean
+
     async def open(self) -> None:
-        self._worker = ThreadPoolExecutor(1, thread_name_prefix="whitecap-compute")
-        await self.call(self._build, self.config.sea)
+        self._live, self._archive = Lane("live"), Lane("archive")
+        await self._install(self.config, 0)
+
+    def _lanes(self) -> tuple[Lane, Lane]:
+        if self._live is None or self._archive is None:
+            raise RuntimeError("the simulation is not open")
+        return self._live, self._archive
 
     async def call(self, fn: Callable[..., T], *args: Any) -> T:
-        if self._worker is None:
-            raise RuntimeError("the simulation is not open")
-        return await asyncio.get_running_loop().run_in_executor(self._worker, fn, *args)
+        """fn on the live lane's thread."""
+        return await self._lanes()[0].call(fn, *args)
+
+    async def call_archive(self, fn: Callable[..., T], *args: Any) -> T:
+        return await self._lanes()[1].call(fn, *args)
 
     async def close(self) -> None:
-        if self._worker is not None:
-            await self.call(self._release)
-            self._worker.shutdown(wait=True)
-            self._worker = None
+        if self._live is not None and self._archive is not None:
+            for lane in (self._live, self._archive):
+                await lane.call(lane.swap, None, self.sea_version)
+                lane.worker.shutdown(wait=True)
+            self._cache.clear()
+            self._live = self._archive = None
         self.closed = True
 
     async def replace_sea(self, sea: SeaState) -> None:
-        await self.call(self._replace, sea)
+        async with self._changing:
+            await self._install(OceanConfig(sea, self.config.ocean), self.sea_version + 1)
+
+    async def _install(self, config: OceanConfig, version: int) -> None:
+        """The archive lane takes the new sea first; the live lane's swap bumps sea_version on its own
+        thread, so that every live frame after it carries the new version, and none before it."""
+        live, archive = self._lanes()
+        new_live, new_archive = await self._build_both(config)
+        await archive.call(self._swap_archive, new_archive, version)
+        self.configs[version] = config
+        while len(self.configs) > KEPT_VERSIONS:
+            del self.configs[min(self.configs)]
+        await live.call(self._swap_live, new_live, version)
+
+    async def _build_both(self, config: OceanConfig) -> tuple[Ocean, Ocean]:
+        """A new ocean on each lane, or none at all when the engine refuses the sea on either."""
+        lanes = self._lanes()
+        built = await asyncio.gather(*(lane.call(self._build, config) for lane in lanes), return_exceptions=True)
+        failed = next((b for b in built if isinstance(b, BaseException)), None)
+        if failed is not None:
+            for lane, ocean in zip(lanes, built):
+                if isinstance(ocean, Ocean):
+                    await lane.call(ocean.close)
+            raise failed
+        return built[0], built[1]  # type: ignore[return-value]
 
     @property
     def config(self) -> OceanConfig:
@@ -98,9 +160,10 @@ class Simulation:
         return self.config.ocean.size
 
     def ocean(self) -> Ocean:
-        if self.live is None:
+        live = self.live
+        if live is None:
             raise RuntimeError("the simulation is not open")
-        return self.live
+        return live
 
     def engine_identity(self) -> dict[str, str]:
         """What, besides the config, decides a tile's bits."""
@@ -112,35 +175,23 @@ class Simulation:
             device = f"numpy {np.__version__} on {platform.machine()}"
         return {"backend": backend.name, "device": device, "whitecap": whitecap.__version__}
 
-    # Everything below runs on the worker thread.
+    # Everything below runs on a lane's thread.
 
-    def _build(self, sea: SeaState) -> None:
-        """New oceans first, then the swap, so readers on the event loop never see none."""
-        settings = self.config.ocean
-        live = Ocean.from_settings(sea, settings, backend=self.backend, device=self.device)
-        archive = Ocean.from_settings(sea, settings, backend=self.backend, device=self.device)
-        old = (self.live, self.archive)
-        self.live, self.archive = live, archive
+    def _build(self, config: OceanConfig) -> Ocean:
+        return Ocean.from_settings(config.sea, config.ocean, backend=self.backend, device=self.device)
+
+    def _swap_archive(self, ocean: Ocean, version: int) -> None:
+        self._lanes()[1].swap(ocean, version)
         self._cache.clear()
-        for ocean in old:
-            if ocean is not None:
-                ocean.close()
 
-    def _replace(self, sea: SeaState) -> None:
-        self._build(sea)
-        version = self.sea_version + 1
-        self.configs[version] = OceanConfig(sea, self.config.ocean)
+    def _swap_live(self, ocean: Ocean, version: int) -> None:
+        self._lanes()[0].swap(ocean, version)
         self.sea_version = version
 
-    def _release(self) -> None:
-        for ocean in (self.live, self.archive):
-            if ocean is not None:
-                ocean.close()
-        self.live = self.archive = None
-        self._cache.clear()
-
     def compute_live(self, t: float, demand: Demand, index: int) -> SimFrame:
-        ocean = self.ocean()
+        lane = self._lanes()[0]
+        ocean = lane.ocean
+        assert ocean is not None
         fields = {c: _float32(ocean.frame(t, tuple(sorted(outs)), cascades=(c,), index=index).cascades[0])
                   for c, outs in demand.items()}
         self.stats["live_frames"] += 1
@@ -148,26 +199,28 @@ class Simulation:
             for name in outs:
                 key = f"{c}:{name}"
                 self.computed[key] = self.computed.get(key, 0) + 1
-        return SimFrame(index, t, self.sea_version, fields, ocean.patches)
+        return SimFrame(index, t, lane.version, fields, ocean.patches)
 
     def compute_at(self, t: float, demand: Demand) -> SimFrame:
         """Outputs at an explicit time; each cascade computes exactly its outputs (cached)."""
-        if self.archive is None:
+        lane = self._lanes()[1]
+        ocean = lane.ocean
+        if ocean is None:
             raise RuntimeError("the simulation is not open")
         fields = {}
         for cascade, outputs in demand.items():
-            key = (float(t), cascade, tuple(sorted(outputs)))
+            key = (lane.version, float(t), cascade, tuple(sorted(outputs)))
             if key in self._cache:
                 self._cache.move_to_end(key)
                 self.stats["archive_hits"] += 1
             else:
-                frame = self.archive.frame(t, key[2], cascades=(cascade,), index=-1)
+                frame = ocean.frame(t, key[3], cascades=(cascade,), index=-1)
                 self._cache[key] = _float32(frame.cascades[0])
                 self.stats["archive_frames"] += 1
                 while len(self._cache) > ARCHIVE_CACHE:
                     self._cache.popitem(last=False)
             fields[cascade] = self._cache[key]
-        return SimFrame(-1, float(t), self.sea_version, fields, self.archive.patches)
+        return SimFrame(-1, float(t), lane.version, fields, ocean.patches)
 
 
 def _float32(outputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:

@@ -21,12 +21,13 @@ FRAME_HEADER = struct.Struct("<4sHHQdIB3x")  # magic, header bytes, entries, fra
 ENTRY = struct.Struct("<BBBBHHII")  # channel, cascade, components, dtype, width, height, offset, bytes
 DTYPE_CODES = {"f32": 0, "f16": 1}
 CONTROL_BACKLOG = 16
+MIN_RATE = 1.0e-3  # Hz: one frame each 1000 s
 
 
 class Subscription(BaseModel):
     """The client's subscribe message; send it again at any time to change what it receives."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)  # from JSON text: arrays are tuples
 
     type: Literal["subscribe"]
     channels: tuple[Output, ...] = Field(min_length=1)
@@ -34,7 +35,7 @@ class Subscription(BaseModel):
         None, min_length=1, description="indices; omitted: all")
     lod: int = Field(0, ge=0, le=12)
     dtype: Literal["f32", "f16"] = "f32"
-    rate: float = Field(30.0, gt=0.0, description="most frames per second, Hz")
+    rate: float = Field(30.0, ge=MIN_RATE, allow_inf_nan=False, description="most frames per second, Hz")
 
     @field_validator("channels")
     @classmethod
@@ -98,6 +99,9 @@ class Mailbox:
             self.dropped += 1
         self._frame = message
         self._ready.set()
+
+    def withdraw_frame(self) -> None:
+        self._frame = None
 
     def put_text(self, message: dict) -> None:
         self._texts.append(json.dumps(message))

@@ -8,9 +8,10 @@ from typing import Any, Literal
 
 import numpy as np
 import OpenEXR
-from pydantic import BaseModel, ConfigDict, Field, FiniteFloat
+from pydantic import BaseModel, ConfigDict, Field
 
-from whitecap.server.errors import field_error
+from whitecap.errors import WhitecapError
+from whitecap.server.inputs import SimTime
 from whitecap.server.png import png16, quantise
 
 Format = Literal["raw", "npy", "exr", "png"]
@@ -26,7 +27,7 @@ PREVIEW_RANGE: dict[str, tuple[float, float] | None] = {
 class TileParams(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
-    t: FiniteFloat | None = Field(None, description="sim time, s; omitted: now")
+    t: SimTime | None = None
     format: Format = "raw"
     dtype: Literal["f32", "f16"] = Field("f32", description="raw, npy and exr sample type (png is 16-bit)")
     lod: int = Field(0, ge=0, le=12, description="downsample by 2^lod (box filter)")
@@ -58,25 +59,25 @@ class Region:
 def resolve_region(params: TileParams, size: int, cascades: int, max_samples: int) -> Region:
     """Check the region against the grid and the limits; every failure names its query field."""
     if params.cascade >= cascades:
-        raise field_error("query.cascade",
+        raise WhitecapError("query.cascade",
                           f"must be below the {cascades} cascade(s) of this ocean, got {params.cascade}")
     w, h = params.w or size, params.h or size
     for name, value in (("x", params.x), ("y", params.y)):
         if value >= size:
-            raise field_error(f"query.{name}", f"must be in [0, {size - 1}] (N = {size}), got {value}")
+            raise WhitecapError(f"query.{name}", f"must be in [0, {size - 1}] (N = {size}), got {value}")
     for name, value in (("w", w), ("h", h)):
         if value > size:
-            raise field_error(f"query.{name}", f"must be in [1, {size}] (N = {size}), got {value}")
+            raise WhitecapError(f"query.{name}", f"must be in [1, {size}] (N = {size}), got {value}")
     factor = 1 << params.lod
     if factor > min(w, h):
-        raise field_error("query.lod", f"2^lod must not exceed the region's {w}x{h} samples, got lod={params.lod}")
+        raise WhitecapError("query.lod", f"2^lod must not exceed the region's {w}x{h} samples, got lod={params.lod}")
     for name, value in (("w", w), ("h", h)):
         if value % factor:
-            raise field_error(f"query.{name}", f"must be a multiple of 2^lod = {factor}, got {value}")
+            raise WhitecapError(f"query.{name}", f"must be a multiple of 2^lod = {factor}, got {value}")
     region = Region(params.x, params.y, w, h, params.lod)
     rows, cols = region.shape
     if rows * cols > max_samples:
-        raise field_error("query.w", f"a tile holds at most {max_samples} samples after lod, asked {rows}x{cols}",
+        raise WhitecapError("query.w", f"a tile holds at most {max_samples} samples after lod, asked {rows}x{cols}",
                           status=413)
     return region
 

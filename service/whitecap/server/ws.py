@@ -8,10 +8,11 @@ from fastapi import APIRouter, WebSocket
 from pydantic import ValidationError
 from starlette.websockets import WebSocketDisconnect
 
-from whitecap.server.errors import ApiError, field_error, from_validation
+from whitecap.errors import WhitecapError
+from whitecap.server.errors import error_body, from_validation
 from whitecap.server.loop import Subscriber
 from whitecap.server.service import Service
-from whitecap.server.stream import FRAME_HEADER, Mailbox, Subscription, View
+from whitecap.server.stream import FRAME_HEADER, MIN_RATE, Mailbox, Subscription, View
 
 router = APIRouter()
 PROTOCOL_VERSION = 1
@@ -20,7 +21,7 @@ SUBSCRIBE_WITHIN = 30.0  # s: a connection that never subscribes is closed (4408
 
 def _view(service: Service, text: str | None) -> tuple[View, float]:
     if text is None:
-        raise field_error("message", "send the subscribe message as JSON text, not binary", 400)
+        raise WhitecapError("message", "send the subscribe message as JSON text, not binary", 400)
     try:
         subscription = Subscription.model_validate_json(text)
     except ValidationError as error:
@@ -28,11 +29,12 @@ def _view(service: Service, text: str | None) -> tuple[View, float]:
     count, limits = service.sim.cascade_count, service.limits
     cascades = subscription.cascades or tuple(range(count))
     if cascades[-1] >= count:
-        raise field_error("message.cascades", f"indices must be below {count}, got {list(cascades)}")
+        raise WhitecapError("message.cascades", f"indices must be below {count}, got {list(cascades)}")
     if subscription.rate > limits.max_rate:
-        raise field_error("message.rate", f"must be in (0, {limits.max_rate}] Hz (--max-rate), got {subscription.rate}")
+        raise WhitecapError("message.rate", f"must be in [{MIN_RATE:g}, {limits.max_rate:g}] Hz (--max-rate), "
+                                            f"got {subscription.rate}")
     if (1 << subscription.lod) > service.sim.size:
-        raise field_error("message.lod", f"2^lod must not exceed N = {service.sim.size}, got {subscription.lod}")
+        raise WhitecapError("message.lod", f"2^lod must not exceed N = {service.sim.size}, got {subscription.lod}")
     return View(subscription.channels, cascades, subscription.lod, subscription.dtype), subscription.rate
 
 
@@ -69,8 +71,8 @@ async def stream(websocket: WebSocket) -> None:
             view, rate = _view(service, message.get("text"))
             if subscriber is None:
                 if len(loop.subscribers) >= service.limits.max_subscribers:
-                    raise ApiError(429, None, f"the service already has {len(loop.subscribers)} subscribers "
-                                              f"(limit {service.limits.max_subscribers}, --max-subscribers)")
+                    raise WhitecapError(None, f"the service already has {len(loop.subscribers)} subscribers "
+                                              f"(limit {service.limits.max_subscribers}, --max-subscribers)", 429)
                 subscriber = loop.add(view, rate)
                 pump = asyncio.create_task(_pump(websocket, subscriber.mailbox))
             else:
@@ -78,11 +80,11 @@ async def stream(websocket: WebSocket) -> None:
             subscriber.mailbox.put_text({"type": "subscribed", "id": subscriber.id, "channels": view.channels,
                                          "cascades": view.cascades, "lod": view.lod, "dtype": view.dtype,
                                          "rate": rate})
-    except ApiError as error:
+    except WhitecapError as error:
         await _stop(pump)
         with contextlib.suppress(WebSocketDisconnect, RuntimeError, OSError):
-            await websocket.send_json({"type": "error", **error.body()})
-            await websocket.close(4000 + error.status, error.message[:120])
+            await websocket.send_json({"type": "error", **error_body(error)})
+            await websocket.close(4000 + error.status, str(error)[:120])
     except WebSocketDisconnect:
         pass
     finally:
@@ -97,7 +99,7 @@ async def _receive(websocket: WebSocket, first: bool) -> dict:
     try:
         return await asyncio.wait_for(websocket.receive(), SUBSCRIBE_WITHIN)
     except TimeoutError:
-        raise ApiError(408, "message", f"message: send a subscribe message within {SUBSCRIBE_WITHIN:.0f} s") from None
+        raise WhitecapError("message", f"send a subscribe message within {SUBSCRIBE_WITHIN:.0f} s", 408) from None
 
 
 async def _stop(pump: asyncio.Task | None) -> None:
