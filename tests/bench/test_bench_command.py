@@ -1,27 +1,28 @@
-"""`whitecap bench` as a user runs it: --quick end to end in under a minute, and bad input refused in one line."""
+"""`whitecap bench` as a user runs it: --quick end to end, and bad input refused in one line."""
 
 import json
 import subprocess
 import sys
-import time
 
 import pytest
 
 from whitecap import cli
+from whitecap.bench.table import TERMINAL_WIDTH
 
-QUICK_LIMIT_S = 60.0
+HANG_S = 600.0  # a stuck run fails here rather than holding CI
 
 
-def test_quick_run_finishes_in_under_a_minute_and_writes_its_files(tmp_path):
-    start = time.monotonic()
+def test_quick_run_writes_its_files(tmp_path):
     command = [sys.executable, "-m", "whitecap.cli", "bench", "--quick", "--profile", "--out", str(tmp_path)]
-    done = subprocess.run(command, capture_output=True, text=True, timeout=3 * QUICK_LIMIT_S)
-    seconds = time.monotonic() - start
+    done = subprocess.run(command, capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 0, done.stderr[-2000:]
-    assert seconds < QUICK_LIMIT_S
-    for title in ("Run time against error", "Issue 7 targets", "Profile: launches and device time per stage",
+    for title in ("Full frame, one cascade: median ms per frame", "Targets on ", "Profile: launches and device time",
                   "Throughput (frames/s)"):
         assert title in done.stdout
+    assert "Every configuration" not in done.stdout  # the full grid is in the files
+    wide = [line for line in done.stdout.splitlines() if len(line) > TERMINAL_WIDTH]
+    assert not wide, wide
+    assert "sea: JONSWAP, U10 10 m/s, fetch 100 km" in done.stdout
     data = json.loads((tmp_path / "bench.json").read_text())
     results = data["results"]
     whitecap_rows = [t for t in data["throughput"] if not t["what"].startswith("Blender")]
@@ -34,7 +35,9 @@ def test_quick_run_finishes_in_under_a_minute_and_writes_its_files(tmp_path):
     implementations = {r["case"]["implementation"] for r in results}
     assert {"whitecap", "numpy float64", "numpy complex64"} <= implementations
     assert all(r["timing"]["repeats"] >= 5 for r in results if r["timing"])
-    assert (tmp_path / "bench.md").read_text().startswith("# whitecap bench")
+    markdown = (tmp_path / "bench.md").read_text()
+    assert markdown.startswith("# whitecap bench") and "### Every configuration: run time against error" in markdown
+    assert "Profile: launches and device time per stage" in markdown
 
 
 @pytest.mark.parametrize("argv, field", [

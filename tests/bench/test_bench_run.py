@@ -9,6 +9,7 @@ from whitecap.bench.grid import REFERENCE, WHITECAP, WHITECAP_GROUPS, Grid
 from whitecap.bench.output import Extras, write_outputs
 from whitecap.bench.peers import available_peers
 from whitecap.bench.run import Plan, run
+from whitecap.bench.table import TERMINAL_WIDTH
 from whitecap.bench.timing import Budget
 from whitecap.config import load_config
 from whitecap.runtime import choose_device
@@ -51,9 +52,13 @@ def test_the_files_hold_the_run(device, tmp_path):
     plan, results = bench(device)
     extras = Extras(("pyfftw: not installed (pip install 'whitecap[peers]')",), (), ())
     text = write_outputs(tmp_path, plan, results, extras, [choose_device(device)[0]])
-    assert "Run time against error" in text and "Issue 7 targets" in text and "CPU:" in text
+    assert "Full frame, one cascade" in text and "Targets on " in text and "CPU:" in text
+    assert all(len(line) <= TERMINAL_WIDTH for line in text.splitlines()), text
     markdown = (tmp_path / "bench.md").read_text()
-    assert markdown.count("| whitecap |") == 20 and "not run: pyfftw" in markdown
+    # 20 rows of the full grid, 2 of the summary (N = 16 and 32 are its columns, not rows)
+    assert markdown.count("| whitecap |") == 20 + 1 and "not run: pyfftw" in markdown
+    grid = markdown[markdown.index("### Every configuration"):]
+    assert "Several cascades have no @2N error" in grid and "all = frame + foam" in grid
     data = json.loads((tmp_path / "bench.json").read_text())
     assert len(data["results"]) == len(results) and data["machine"]["date"]
     assert data["config"] == plan.config.as_dict()

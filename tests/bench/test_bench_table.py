@@ -1,9 +1,9 @@
-"""Tables for the terminal and Markdown, number formats, and the plot's Pareto front."""
+"""Tables for the terminal and Markdown, and number formats."""
 
-from hypothesis import given, strategies as st
-
-from whitecap.bench.plot import pareto_front
-from whitecap.bench.table import Table, error_cell, ms
+from whitecap.bench.sea import describe_run, describe_sea
+from whitecap.bench.table import TERMINAL_WIDTH, Table, error_cell, ms
+from whitecap.bench.throughput import Throughput, throughput_table
+from whitecap.config import load_config
 
 TABLE = Table("Title", ("name", "ms"), (("whitecap", "1.5"), ("numpy float64", "-"), ("pyfftw", "12.3")), ("a note",))
 
@@ -25,20 +25,29 @@ def test_markdown_table_is_a_pipe_table():
     assert text[-1] == "- a note"
 
 
+def test_terminal_notes_wrap_to_the_terminal_width():
+    long = Table("T", ("a",), (("1",),), ("word " * 60,))
+    assert all(len(line) <= TERMINAL_WIDTH for line in long.terminal().splitlines())
+
+
 def test_number_formats():
     assert [ms(0.41234), ms(12.345), ms(1234.5), ms(None)] == ["0.412", "12.3", "1234", "-"]
     assert [error_cell(1.5e-7), error_cell(0.0912), error_cell(4.08), error_cell(0.0), error_cell(None)] == [
         "1.5e-07", "0.0912", "4.08", "0", "-"]
 
 
-points = st.lists(st.tuples(st.floats(0.01, 1e4), st.floats(1e-9, 10.0)), min_size=1, max_size=40)
+def test_notes_speak_only_of_rows_the_table_has():
+    bake = Throughput("bake 512², all outputs, half EXR (zip)", "0:0", 30.0, "marginal")
+    blender = Throughput("Blender bake 484², disp + normal + foam, half EXR (zip)", "cpu", None, "not available: bpy")
+    short = throughput_table([bake, blender], details=False)
+    assert [n.split(":")[0] for n in short.notes] == ["bake", "Blender", blender.what]
+    assert "detail" not in short.headers and short.notes[-1].endswith("not available: bpy")
+    assert "detail" in throughput_table([bake]).headers and len(throughput_table([bake]).notes) == 1
 
 
-@given(points)
-def test_pareto_front_holds_exactly_the_undominated_points(pts):
-    front = pareto_front(pts)
-    assert [x for x, _ in front] == sorted(x for x, _ in front)
-    for x, y in front:  # nothing beats a front point in both coordinates
-        assert not any(a <= x and b <= y and (a, b) != (x, y) for a, b in pts)
-    for x, y in pts:  # and every point is matched or beaten by one on the front
-        assert any(a <= x and b <= y for a, b in front)
+def test_the_sea_is_said_in_words():
+    assert describe_run(load_config(None), 100.0) == (
+        "JONSWAP, U10 10 m/s, fetch 100 km, deep water (Hs 2.14 m, Tp 6.23 s); patch 1000 m, chop 1, seed 0, "
+        "frame at t = 100 s")
+    beaufort = load_config(None, {"sea": {"spectrum": "pierson-moskowitz", "beaufort": 6, "depth": 30}})
+    assert describe_sea(beaufort.sea).startswith("Pierson–Moskowitz, Beaufort 6 (U10 12.3 m/s), depth 30 m (Hs ")

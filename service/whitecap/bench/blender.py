@@ -8,6 +8,7 @@ so 512² itself cannot be asked for: the bench bakes the grids on either side, 2
 """
 
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -17,10 +18,11 @@ from whitecap.bench.run import installed
 
 STALL_S = 30.0  # the child gives up once no frame has been finished for this long
 RESOLUTIONS = (22, 23)  # Blender's grid is resolution² per side: 484 and 529 bracket 512
-TARGET_SIZE = 484  # issue 7 compares with Blender at 484²: the faster of the two, so the stricter target
+TARGET_SIZE = 484  # the bake target compares with Blender at 484²: the faster of the two, so the stricter
 FRAMES = {True: 12, False: 40}  # by quick
 TIMEOUT_S = 600
-INSTALL = "pip install 'whitecap[blender]'"
+BLENDER_PYTHON = "WHITECAP_BLENDER_PYTHON"  # a Python whose `import bpy` works, where this one's does not
+INSTALL = f"pip install 'whitecap[blender]', or set {BLENDER_PYTHON} to a Python with bpy"
 
 # Runs in the child: argv = folder, resolution, frames, stall seconds. Prints one JSON line, then
 # leaves at once (Blender's own shutdown is slow and has nothing to save). Blender writes a frame's
@@ -65,13 +67,20 @@ def blender_bakes(quick: bool) -> list[BlenderBake]:
     return [blender_bake(r, FRAMES[quick]) for r in resolutions]
 
 
+def blender_python() -> str | None:
+    """The interpreter that runs bpy: $WHITECAP_BLENDER_PYTHON, else this one where bpy is installed. bpy wheels
+    pin numpy below 2, so bpy often lives in a virtual environment of its own."""
+    return os.environ.get(BLENDER_PYTHON) or (sys.executable if installed("bpy") else None)
+
+
 def blender_bake(resolution: int, frames: int) -> BlenderBake:
     size = resolution * resolution
-    if not installed("bpy"):
+    python = blender_python()
+    if python is None:
         return BlenderBake(size, None, f"not available: bpy is not installed here ({INSTALL})")
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-blender-") as folder:
         try:
-            run = subprocess.run([sys.executable, "-c", _SCRIPT, folder, str(resolution), str(frames), str(STALL_S)],
+            run = subprocess.run([python, "-c", _SCRIPT, folder, str(resolution), str(frames), str(STALL_S)],
                                  capture_output=True, text=True, timeout=TIMEOUT_S)
         except subprocess.TimeoutExpired:
             return BlenderBake(size, None, f"failed: no result in {TIMEOUT_S} s")

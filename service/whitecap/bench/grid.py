@@ -8,7 +8,7 @@ from whitecap.settings import OUTPUTS
 OUTPUT_SETS: dict[str, tuple[str, ...]] = {
     "height": ("height",),
     "height+displacement": ("height", "displacement"),
-    "frame": ("height", "displacement", "normal", "jacobian"),  # issue 7's plain frame
+    "frame": ("height", "displacement", "normal", "jacobian"),  # the full frame the speed targets time
     "all": OUTPUTS,  # the frame and foam
 }
 NORMALS = ("finite-difference", "spectral")
@@ -85,5 +85,5 @@ QUICK_OUTPUTS = ("height", "frame")
 
 
 def quick_grid(devices: tuple[str, ...]) -> Grid:
-    """Under a minute on two cores: the issue-7 targets at 256 and 512, both normals, the peers."""
+    """Under a minute on two cores: the speed targets at 256 and 512, both normals, the peers."""
     return Grid(QUICK_SIZES, (1,), QUICK_OUTPUTS, NORMALS, devices, reference=False)

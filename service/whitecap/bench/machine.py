@@ -28,6 +28,11 @@ class Machine:
             f"date: {self.date}",
         ]
 
+    def short_lines(self) -> list[str]:
+        """The terminal's: what ran it and when (library versions are in the files)."""
+        return [f"CPU: {self.cpu}, {self.cores} cores; {self.date}",
+                *(f"OpenCL: {d}" for d in self.devices or ("none",))]
+
 
 def cpu_name() -> str:
     try:

@@ -3,6 +3,7 @@ and the same tables for the terminal."""
 
 import dataclasses
 import json
+import textwrap
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -12,7 +13,9 @@ from whitecap.bench.plot import plot
 from whitecap.bench.profile import Profile, profile_all, profile_table
 from whitecap.bench.report import results_table
 from whitecap.bench.run import Plan, Result
-from whitecap.bench.table import Table
+from whitecap.bench.sea import describe_run
+from whitecap.bench.summary import summary_table
+from whitecap.bench.table import TERMINAL_WIDTH, Table
 from whitecap.bench.targets import targets_table
 from whitecap.bench.throughput import (Throughput, bake_fps_at_target, blender_at_target, measure_throughput,
                                       throughput_table)
@@ -38,16 +41,20 @@ class Extras:
         return cls(tuple(missing), tuple(profiles), tuple(rows))
 
 
-def tables(plan: Plan, results: list[Result], extras: Extras) -> list[Table]:
-    grid_table = results_table(results)
+def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = False) -> list[Table]:
+    """bench.md's tables, or (terminal) the short report: the summary, the targets, short throughput."""
+    targets = targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput),
+                            blender_at_target(extras.throughput))
+    summary = summary_table(results)
     not_run = tuple(f"not run: {m}" for m in extras.missing)
-    grid_table = dataclasses.replace(grid_table, notes=grid_table.notes + not_run)
-    found = [grid_table, targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput),
-                                       blender_at_target(extras.throughput))]
+    summary = dataclasses.replace(summary, notes=summary.notes + not_run)
+    found = [summary, targets]
+    if not terminal:
+        found.append(results_table(results))
     if extras.profiles:
-        found.append(profile_table(list(extras.profiles)))
+        found.append(profile_table(list(extras.profiles), per_stage=not terminal))
     if extras.throughput:
-        found.append(throughput_table(list(extras.throughput)))
+        found.append(throughput_table(list(extras.throughput), details=not terminal))
     return found
 
 
@@ -55,23 +62,20 @@ def write_outputs(folder: Path, plan: Plan, results: list[Result], extras: Extra
     """Writes the three files; returns the terminal text."""
     machine = describe(devices)
     folder.mkdir(parents=True, exist_ok=True)
-    found = tables(plan, results, extras)
-    header = ["# whitecap bench", "", *(f"- {line}" for line in machine.lines()), f"- sea: {_sea(plan)}", ""]
-    (folder / "bench.md").write_text("\n".join([*header, *(t.markdown() for t in found)]))
+    sea = describe_run(plan.config, plan.t)
+    header = ["# whitecap bench", "", *(f"- {line}" for line in machine.lines()), f"- sea: {sea}", ""]
+    (folder / "bench.md").write_text("\n".join([*header, *(t.markdown() for t in tables(plan, results, extras))]))
     (folder / "bench.json").write_text(json.dumps(_json(plan, results, extras, machine), indent=1))
     try:
-        plot(results, machine, folder / "bench.png")
-        written = "bench.md, bench.json and bench.png"
+        plot(results, machine, sea, folder / "bench.png")
+        written = "bench.md (every configuration), bench.json and bench.png"
     except ImportError:
-        written = "bench.md and bench.json (no bench.png: matplotlib is not installed; pip install 'whitecap[bench]')"
-    return "\n".join([*machine.lines(), f"sea: {_sea(plan)}", "", *(t.terminal() for t in found),
-                      f"wrote {written} in {folder}"])
-
-
-def _sea(plan: Plan) -> str:
-    ocean = plan.config.ocean
-    sea = plan.config.sea.model_dump(exclude_defaults=True, mode="json")
-    return f"{sea}, patch {ocean.patch} m, chop {ocean.chop}, seed {ocean.seed}, t = {plan.t} s"
+        written = ("bench.md (every configuration) and bench.json (no bench.png: matplotlib is not installed; "
+                   "pip install 'whitecap[bench]')")
+    lines = [textwrap.fill(line, TERMINAL_WIDTH, subsequent_indent="  ")
+             for line in (*machine.short_lines(), f"sea: {sea}")]
+    return "\n".join([*lines, "", *(t.terminal() for t in tables(plan, results, extras, terminal=True)),
+                      textwrap.fill(f"wrote {written} in {folder}", TERMINAL_WIDTH)])
 
 
 def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -> dict:
@@ -82,7 +86,8 @@ def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -
                 "errors": dataclasses.asdict(r.errors), "resolution": dataclasses.asdict(r.resolution),
                 "note": r.note}
 
-    return {"machine": dataclasses.asdict(machine), "config": plan.config.as_dict(), "t": plan.t,
+    return {"machine": dataclasses.asdict(machine), "sea": describe_run(plan.config, plan.t),
+            "config": plan.config.as_dict(), "t": plan.t,
             "results": [result(r) for r in results], "not_run": list(extras.missing),
             "profiles": [dataclasses.asdict(p) for p in extras.profiles],
             "throughput": [dataclasses.asdict(t) for t in extras.throughput]}

@@ -1,6 +1,6 @@
 """Peers: the same frame computed the plain way, for the bench to set beside whitecap.
 
-A plain frame (issue 7): evolve h~(k, t) with the phase in the working precision, three inverse FFTs
+A plain frame: evolve h~(k, t) with the phase in the working precision, three inverse FFTs
 (height, Dx, Dy) batched in one call, then central finite-difference normals and Jacobian on the
 displaced grid, written out per component in NumPy (the float64 reference's whitecap.surface says the
 same with np.cross and is 2-3x slower; a baseline should be a fair one). The float64 peer equals the

@@ -1,85 +1,70 @@
-"""The bench's PNG: run time against resolution error, log-log, one marker per one-cascade configuration
-(several cascades have no 2N reference) and the Pareto front (no other configuration is both faster and
-more accurate), machine in the footer."""
+"""The bench's PNG, two panels. How fast, against whom: median ms of a one-cascade full frame against
+N, one line per implementation. How accurate: each implementation's height error against the float64
+reference at the same N. The grid's own error against 2N, which every implementation shares, is named
+once under the left panel. Machine and sea in the footer."""
 
-from collections.abc import Callable
 from pathlib import Path
 
-from whitecap.bench.grid import Case, normals_label
 from whitecap.bench.machine import Machine
 from whitecap.bench.run import Result
-
-MARKERS = {"height": "v", "height+displacement": "^", "frame": "o", "all": "s"}
-PANELS: tuple[tuple[str, Callable[[Result], float | None]], ...] = (
-    ("RMS height error / σ_h against 2N", lambda r: r.resolution.height),
-    ("RMS normal angle error against 2N, degrees", lambda r: r.resolution.normal_deg),
-)
+from whitecap.bench.summary import HEIGHT_ONLY_LABEL as HEIGHT_ONLY, summary_rows
 
 
-def pareto_front(points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    """The points no other point beats in both coordinates (smaller is better), by increasing x."""
-    front: list[tuple[float, float]] = []
-    for x, y in sorted(points):
-        if not front or y < front[-1][1]:
-            front.append((x, y))
-    return front
-
-
-def _series(case: Case) -> str:
-    normals = "" if case.normals is None else f", {normals_label(case.normals)}"
-    device = "" if case.device == "cpu" else f" {case.device}"
-    return f"{case.implementation}{device}{normals}"
-
-
-def _plain_labels(ax) -> None:
-    """Ticks as plain numbers; an axis spanning under two decades also labels 2x and 5x (under one, all)."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-    plain = FuncFormatter(lambda value, _: f"{value:g}")
-    for axis, (lo, hi) in ((ax.xaxis, ax.get_xlim()), (ax.yaxis, ax.get_ylim())):
-        axis.set_major_formatter(plain)
-        if hi < 10 * lo:
-            axis.set_minor_formatter(plain)
-        elif hi < 100 * lo:
-            axis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
-            axis.set_minor_formatter(plain)
-        else:
-            axis.set_minor_formatter(NullFormatter())
-
-
-def plot(results: list[Result], machine: Machine, path: Path) -> Path:
+def plot(results: list[Result], machine: Machine, sea: str, path: Path) -> Path:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-    figure, axes = plt.subplots(1, len(PANELS), figsize=(16, 7.5), constrained_layout=True)
-    series = sorted({_series(r.case) for r in results if r.timing and r.resolution.height is not None})
-    colours = {name: plt.get_cmap("tab20")(i % 20) for i, name in enumerate(series)}
-    for ax, (title, error_of) in zip(axes, PANELS):
-        points = []
-        for r in results:
-            error = error_of(r)
-            if r.timing is None or error is None or error <= 0.0:
-                continue
-            x = r.timing.median_ms
-            points.append((x, error))
-            ax.scatter(x, error, marker=MARKERS[r.case.outputs], color=colours[_series(r.case)], s=32)
-            ax.annotate(str(r.case.size), (x, error), fontsize=6, xytext=(3, 2), textcoords="offset points")
-        front = pareto_front(points)
-        if front:
-            xs, ys = zip(*front)
-            ax.step(xs, ys, where="post", color="black", linewidth=1.0, label="Pareto front")
-        ax.set(xscale="log", yscale="log", xlabel="median ms per frame", ylabel=title, title=title)
-        ax.grid(True, which="both", alpha=0.3)
-        _plain_labels(ax)
-    handles = [plt.Line2D([], [], color=colours[n], marker="o", linestyle="", label=n) for n in series]
-    handles += [plt.Line2D([], [], color="grey", marker=m, linestyle="", label=o) for o, m in MARKERS.items()]
-    handles.append(plt.Line2D([], [], color="black", label="Pareto front"))
-    figure.legend(handles=handles, fontsize=7, loc="outside right upper")
-    figure.suptitle("whitecap bench: run time against resolution error, one cascade (numbers by the markers: N)")
-    figure.text(0.01, 0.0, "  |  ".join(machine.lines()), fontsize=7, va="bottom", wrap=True)
-    figure.get_layout_engine().set(rect=(0, 0.04, 1, 0.96))
-    figure.savefig(path, dpi=110, metadata={"Description": "\n".join(machine.lines())})
+    rows = summary_rows(results)
+    figure, (speed, accuracy) = plt.subplots(1, 2, figsize=(14, 6.5), width_ratios=(3, 2), constrained_layout=True)
+    full = [name for name in rows if not name.endswith(HEIGHT_ONLY)]
+    colours = {name: plt.get_cmap("tab10")(i % 10) for i, name in enumerate(full)}
+    colours.update({name: colours.get(name.removesuffix(HEIGHT_ONLY), "black") for name in rows if name not in full})
+    sizes = sorted({n for by_size in rows.values() for n in by_size})
+    for name, by_size in rows.items():
+        timed = [(n, r.timing.median_ms) for n, r in sorted(by_size.items()) if r.timing]
+        if timed:
+            ns, times = zip(*timed)
+            style = "--" if name.endswith(HEIGHT_ONLY) else "-"
+            speed.plot(ns, times, style, marker="o", color=colours[name], label=name, linewidth=2 if
+                       name.startswith("whitecap") else 1.2)
+    speed.set(xscale="log", yscale="log", xlabel="N (samples per side)", ylabel="median ms per frame",
+              title="How fast: one cascade, full frame (height only dashed)")
+    speed.set_xticks(sizes, [f"{n}²" for n in sizes])
+    speed.xaxis.set_minor_formatter(NullFormatter())
+    speed.yaxis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    speed.yaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+    speed.yaxis.set_minor_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+    speed.grid(True, which="both", alpha=0.3)
+    speed.legend(fontsize=8, loc="upper left")
+
+    names, errors = [], []
+    for name in full:
+        worst = [r.errors.height for r in rows[name].values() if r.errors.height]
+        if worst:
+            names.append(name)
+            errors.append(max(worst))
+    accuracy.barh(names, errors, color=[colours[n] for n in names])
+    for y, error in enumerate(errors):
+        accuracy.annotate(f"{error:.1e}", (error, y), xytext=(4, 0), textcoords="offset points", va="center",
+                          fontsize=8)
+    accuracy.set(xscale="log", xlabel="RMS height error / σ_h, against float64 at the same N (worst N)",
+                 title="How accurate: rounding against float64")
+    if errors:
+        accuracy.set_xlim(min(errors) / 10, max(errors) * 30)  # room for the labels
+    accuracy.invert_yaxis()
+    accuracy.grid(True, axis="x", alpha=0.3)
+    accuracy.tick_params(axis="y", labelsize=8)
+    resolution = [f"{n}²: {r.resolution.height:.2g} σ_h" for n in sizes
+                  for r in [next((b[n] for b in rows.values() if n in b and b[n].resolution.height), None)] if r]
+    if resolution:
+        speed.annotate("the grid's own error against 2N, shared by every row: " + ", ".join(resolution),
+                       (0.0, -0.14), xycoords="axes fraction", fontsize=8)
+    figure.suptitle("whitecap bench: how fast, how accurate, against whom")
+    figure.text(0.01, 0.0, f"sea: {sea}\n" + "  |  ".join(machine.lines()), fontsize=7, va="bottom", wrap=True)
+    figure.get_layout_engine().set(rect=(0, 0.06, 1, 0.94))
+    figure.savefig(path, dpi=110, metadata={"Description": "\n".join([*machine.lines(), f"sea: {sea}"])})
     plt.close(figure)
     return path

@@ -73,8 +73,9 @@ def profile_all(config: OceanConfig, cases: list[Case], t: float, frames: int,
     return profiles
 
 
-def profile_table(profiles: list[Profile]) -> Table:
-    found = {s for p in profiles for s in p.stages_ms}
+def profile_table(profiles: list[Profile], per_stage: bool = True) -> Table:
+    """per_stage: a column per stage (bench.md); without, the terminal's short table."""
+    found = {s for p in profiles for s in p.stages_ms} if per_stage else set()
     stages = sorted(found, key=lambda s: -max(p.stages_ms.get(s, 0.0) for p in profiles))  # costliest first
     headers = ("device", "N", "outputs", "normals", "launches/frame", *(f"{s} ms" for s in stages),
                "device ms", "wall ms", "host+idle ms")
@@ -90,5 +91,7 @@ def profile_table(profiles: list[Profile]) -> Table:
     notes = ("Per frame, means over the profiled frames (foam lattice steps included where foam is an output),"
              " from OpenCL profiling events (a queue with PROFILING_ENABLE).",
              "wall ms: Ocean.frame under the profiling queue; host+idle = wall − device time (launch overhead,"
-             " host work, waits).")
-    return Table("Profile: launches and device time per stage", headers, rows, notes)
+             " host work, waits).",
+             *(() if per_stage else ("Device time per stage: bench.md.",)))
+    title = "Profile: launches and device time " + ("per stage" if per_stage else "per frame")
+    return Table(title, headers, rows, notes)

@@ -1,6 +1,9 @@
 """Tables rendered two ways: aligned for the terminal, pipe tables for Markdown."""
 
+import textwrap
 from dataclasses import dataclass
+
+TERMINAL_WIDTH = 100  # the terminal report's notes wrap here; its tables are built to fit
 
 
 @dataclass(frozen=True)
@@ -25,7 +28,8 @@ class Table:
             return "  ".join(c.rjust(w) if r else c.ljust(w) for c, w, r in zip(cells, widths, right)).rstrip()
 
         body = [line(self.headers), "  ".join("-" * w for w in widths), *(line(r) for r in self.rows)]
-        return "\n".join([self.title, *body, *self.notes]).rstrip() + "\n"
+        notes = [textwrap.fill(note, TERMINAL_WIDTH, subsequent_indent="  ") for note in self.notes]
+        return "\n".join([self.title, *body, *notes]).rstrip() + "\n"
 
     def markdown(self) -> str:
         def line(cells: tuple[str, ...]) -> str:

@@ -1,5 +1,5 @@
-"""Issue 7's performance targets, each judged from numbers of the same run (ratios, not constants
-measured elsewhere; Blender's bake too, where bpy is installed, else issue 7's own measurement)."""
+"""The performance targets, each judged from numbers of the same run: ratios against the peers and
+against Blender's own Ocean bake timed beside whitecap's (where bpy runs; else a published timing)."""
 
 from dataclasses import dataclass
 
@@ -10,7 +10,8 @@ from whitecap.bench.table import Table, error_cell, ms
 from whitecap.bench.throughput import Throughput
 
 FFTW_PEER = f"pyfftw complex64 x{FFTW_THREADS}"
-ISSUE_BLENDER_BAKE_S = 0.121  # Blender's Ocean bake, s per frame at 484² on a 2-vCPU Zen1 (issue 7)
+# Blender 4.2's Ocean bake, s per frame at 484² on a 2-vCPU Zen 1: the yardstick when bpy cannot run here
+FALLBACK_BLENDER_BAKE_S = 0.121
 FLOAT32_HEIGHT_ERROR = 1e-6  # of sigma_h
 
 
@@ -52,22 +53,22 @@ def _time(name: str, result: Result | None, limit_ms: float) -> Target:
 
 def device_targets(results: list[Result], device: str, bake_fps: float | None,
                    blender_fps: float | None = None) -> list[Target]:
-    """blender_fps: Blender's bake measured in this run at 484²; None takes issue 7's number."""
+    """blender_fps: Blender's bake measured in this run at 484²; None takes the fallback timing."""
     frame = {n: find(results, WHITECAP, device, n) for n in (256, 512, 1024)}
     errors = [r.errors.height for r in results
               if r.case.implementation == WHITECAP and r.case.device == device and r.errors.height is not None]
     worst = max(errors) if errors else None
-    blender_fps = blender_fps or 1.0 / ISSUE_BLENDER_BAKE_S
-    bake = Target("bake 512², all outputs, half EXR ≥ 10× Blender's fps (484²)",
+    blender_fps = blender_fps or 1.0 / FALLBACK_BLENDER_BAKE_S
+    bake = Target("bake 512² vs Blender's 484²",
                   "-" if bake_fps is None else f"{bake_fps:.1f} fps = {bake_fps / blender_fps:.1f}× Blender",
                   f"≥ {10 * blender_fps:.1f} fps", None if bake_fps is None else bake_fps >= 10 * blender_fps)
     return [
-        _ratio("full frame 512² ≤ 0.5× pyFFTW complex64", frame[512], find(results, FFTW_PEER, "cpu", 512), 0.5),
+        _ratio("full frame 512² vs pyFFTW complex64", frame[512], find(results, FFTW_PEER, "cpu", 512), 0.5),
         _time("full frame 256²", frame[256], 1.5),
         _time("full frame 1024²", frame[1024], 25.0),
-        _ratio("height-only 512² ≤ 0.4× full frame", find(results, WHITECAP, device, 512, "height", None),
+        _ratio("height-only 512² vs full frame", find(results, WHITECAP, device, 512, "height", None),
                frame[512], 0.4),
-        Target("float32 height error (worst row)", error_cell(worst), f"≤ {FLOAT32_HEIGHT_ERROR:.0e} σ_h",
+        Target("float32 height error, worst row", error_cell(worst), f"≤ {FLOAT32_HEIGHT_ERROR:.0e} σ_h",
                None if worst is None else worst <= FLOAT32_HEIGHT_ERROR),
         bake,
     ]
@@ -77,11 +78,13 @@ def targets_table(results: list[Result], devices: tuple[str, ...], bake_fps: flo
                   blender: Throughput | None = None) -> Table:
     """blender: this run's Blender row at 484², measured or saying why not; None where the run had none."""
     blender_fps = blender.fps if blender else None
-    rows = tuple((device, *t.row()) for device in devices
+    several = len(devices) > 1
+    rows = tuple((f"{t.name} ({device})" if several else t.name, *t.row()[1:]) for device in devices
                  for t in device_targets(results, device, bake_fps, blender_fps))
-    note = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², measured in this run (bpy)." if blender_fps
-            else f"Blender: {ISSUE_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², issue 7's measurement "
-                 f"(this run: {blender.detail if blender else 'no throughput rows'}).")
-    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade.", note)
-    return Table("Issue 7 targets (ratios within this run)", ("device", "target", "measured", "limit", "verdict"),
-                 rows, notes)
+    note = (f"Blender: {1e3 / blender_fps:.0f} ms per frame at 484², timed in this run (bpy)." if blender_fps
+            else f"Blender: {FALLBACK_BLENDER_BAKE_S * 1e3:.0f} ms per frame at 484², Blender 4.2 timed on a "
+                 f"2-vCPU Zen 1 (this run: {blender.detail if blender else 'no throughput rows'}).")
+    notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade. bake = all "
+             "outputs to half-float EXR (zip), 10× Blender's frames/s.", note)
+    title = "Targets" + ("" if several else f" on {devices[0]}" if devices else "")
+    return Table(title, ("target", "measured", "limit", "verdict"), rows, notes)

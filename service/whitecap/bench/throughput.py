@@ -20,7 +20,7 @@ from whitecap.settings import OUTPUTS
 if TYPE_CHECKING:
     from whitecap.bake import BakeOptions
 
-BAKE_SIZE = 512  # issue 7's bake target
+BAKE_SIZE = 512  # the grid of the bake-against-Blender target
 SERVICE_SIZE = 512
 TARGET_COMPRESSION = "zip"  # the default, and Blender's: the bake target's row
 BAKE_COMPRESSIONS = (TARGET_COMPRESSION, "rle", "none")
@@ -178,12 +178,27 @@ def service_throughput(config: OceanConfig, device: str, subscribers: int, secon
                                              f"{report.dropped} dropped")
 
 
-def throughput_table(rows: list[Throughput]) -> Table:
-    body = tuple((r.what, r.device, "-" if r.fps is None else f"{r.fps:.1f}", r.detail) for r in rows)
-    notes = ("bake: marginal rate of a serial bake, start-up excluded; service: frames each subscriber received "
-             "(the slowest one), asking for 240 Hz, after 1 s of warm-up.",
-             "EXR encode only: not a measured rate but a bound, cores / the CPU time (every thread of the process) "
-             "that one encode of a baked frame's file costs.",
-             f"Blender: its Ocean bake through bpy, marginal rate from the files' times; {TARGET_SIZE}² is the grid "
-             "the bake target is judged by.")
-    return Table("Throughput (frames/s)", ("what", "device", "frames/s", "detail"), body, notes)
+def throughput_table(rows: list[Throughput], details: bool = True) -> Table:
+    """details: each row's detail column (bench.md); without, the terminal's short table, whose notes
+    say why an unmeasured row has no rate."""
+    def rate(r: Throughput) -> str:
+        return "-" if r.fps is None else f"{r.fps:.1f}"
+
+    body = tuple((r.what, r.device, rate(r), *((r.detail,) if details else ())) for r in rows)
+    kinds = {r.what.split()[0] for r in rows}
+    notes = [note for kind, note in THROUGHPUT_NOTES if kind in kinds]
+    if not details:
+        notes += [f"{r.what}: {r.detail}" for r in rows if r.fps is None]
+    headers = ("what", "device", "frames/s", *(("detail",) if details else ()))
+    return Table("Throughput (frames/s)", headers, body, tuple(notes))
+
+
+THROUGHPUT_NOTES = (  # (first word of the rows it speaks of, note)
+    ("bake", "bake: marginal rate of a serial bake, start-up excluded."),
+    ("service", "service: frames each subscriber received (the slowest one), asking for 240 Hz, after 1 s of "
+                "warm-up."),
+    ("EXR", "EXR encode only: not a measured rate but a bound, cores / the CPU time (every thread of the process) "
+            "that one encode of a baked frame's file costs."),
+    ("Blender", f"Blender: its Ocean bake through bpy, marginal rate from the files' times; {TARGET_SIZE}² is the "
+                "grid the bake target is judged by."),
+)
