@@ -44,11 +44,11 @@ inline void store3(__global float* out, int i, vec3 v, int as_half) {
 #endif
 }
 
-/* mix = (a_t, w0, w1): foam = a_t (w0 F0 + w1 F1) + (1 - a_t) s(J(t)). */
+/* mix = (a_t, w0, w1): foam = max(a_t (w0 F0 + w1 F1), s(J(t))), J of the whole surface's strain (foam.cl). */
 __kernel void assemble_surface(__global const cfloat* planes, __constant int* slots, const float chop,
                                const float spacing, const int spectral, const int outputs, const int as_half,
-                               const float2 range,
-                               const float4 mix, __global const float* history0, __global const float* history1,
+                               const float2 range, const float4 mix, __global const float* strain,
+                               __global const float* history0, __global const float* history1,
                                __global float* height, __global float* displacement, __global float* normal,
                                __global float* jacobian, __global float* foam) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), i = iy * WC_N + x;
@@ -57,13 +57,12 @@ __kernel void assemble_surface(__global const cfloat* planes, __constant int* sl
     if (outputs & WC_DISPLACEMENT)
         store3(displacement, i,
                vec3_of(chop * field_at(planes, slots, 1, iy, x), chop * field_at(planes, slots, 2, iy, x), h), as_half);
-    if (!(outputs & (WC_NORMAL | WC_JACOBIAN | WC_FOAM))) return;
-    tangents t = surface_tangents(planes, slots, iy, x, chop, spacing, spectral);
-    if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t), as_half);
-    real j = jacobian_of(t);
-    if (outputs & WC_JACOBIAN) store1(jacobian, i, j, as_half);
     if (outputs & WC_FOAM) {
         real history = mix.y * vload_real(0, history0 + i) + mix.z * vload_real(0, history1 + i);
-        store1(foam, i, mix.x * history + (1.0f - mix.x) * foam_source(j, range), as_half);
+        store1(foam, i, fmax(mix.x * history, breaking(whole_jacobian(strain, i), range)), as_half);
     }
+    if (!(outputs & (WC_NORMAL | WC_JACOBIAN))) return;
+    tangents t = surface_tangents(planes, slots, iy, x, chop, spacing, spectral);
+    if (outputs & WC_NORMAL) store3(normal, i, unit_normal(t), as_half);
+    if (outputs & WC_JACOBIAN) store1(jacobian, i, jacobian_of(t), as_half);
 }

@@ -5,7 +5,8 @@ import pytest
 from hypothesis import given, strategies as st
 
 from whitecap.ocean import Ocean
-from whitecap.plan import build_plan, cascade_bands, mirrored
+from whitecap.plan import band_weight, build_plan, cascade_bands, mirrored
+from whitecap.report import sea_report
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
@@ -60,13 +61,40 @@ def test_cascade_bands_tile_the_wave_numbers_without_overlap():
         assert 2 * math.pi / small < cut < math.pi * 128 / large
 
 
-def test_each_mode_belongs_to_exactly_one_cascade():
+def test_each_mode_belongs_to_its_cascade_by_the_share_of_its_cell_in_the_band():
     p = plan(cascades=3, size=32)
     for c in p.cascades:
         k = np.hypot(c.kx, c.ky)
         live = c.power > 0
-        assert np.all((k[live] >= c.band[0]) & (k[live] < c.band[1]))
+        reach = 2 * math.pi / c.patch / math.sqrt(2)
+        assert np.all((k[live] >= c.band[0] - reach) & (k[live] < c.band[1] + reach))
     assert all(c.variance > 0 for c in p.cascades)
+    bands = p.cascades[1].band, p.cascades[2].band
+    c = p.cascades[1]
+    dk = 2 * math.pi / c.patch
+    shares = band_weight(c.kx, c.ky, bands[0], dk) + band_weight(c.kx, c.ky, bands[1], dk)
+    k = np.hypot(c.kx, c.ky)
+    np.testing.assert_allclose(shares[k >= bands[0][0] + dk], 1.0)  # the cut between them splits each cell
+
+
+def _band_integral(sea: SeaState, band: tuple[float, float]) -> float:
+    """∫∫ Ψ over lo <= |k| < hi by a polar trapezoid, independent of the grid."""
+    ks = np.geomspace(band[0], band[1], 6000)
+    theta = np.linspace(-math.pi, math.pi, 1441)
+    k, t = np.meshgrid(ks, theta, indexing="ij")
+    psi = sea.directional_spectrum(k * np.cos(t), k * np.sin(t)) * k
+    return float(np.trapezoid(np.trapezoid(psi, theta, axis=1), ks))
+
+
+@pytest.mark.parametrize("sea", [WINDY, SeaState(spectrum="pierson-moskowitz", wind_speed=15.0)])
+@pytest.mark.parametrize("size", [128, 256])
+def test_each_finer_cascade_holds_its_bands_integral(sea, size):
+    p = build_plan(sea, OceanSettings(size=size, patch=1000.0, cascades=3))
+    for c in p.cascades[1:2]:  # bands inside the grid: no square corners or Nyquist lines cut them
+        assert c.variance == pytest.approx(_band_integral(sea, c.band), rel=3e-3)
+    report = sea_report(p)
+    assert abs(report.missed_energy) < 0.01
+    assert report.missed_energy == pytest.approx(1.0 - p.raw_grid_variance / sea.m0)
 
 
 def test_loop_period_rounds_omega_to_its_harmonics():

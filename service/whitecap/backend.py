@@ -13,12 +13,13 @@ class Backend(Protocol):
 
     def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
                 half: bool = False) -> dict[str, np.ndarray]:
-        """The requested outputs of one cascade at time t (foam blended from the accumulators by mix),
-        in the backend's dtype, or float16 when half."""
+        """The requested outputs of one cascade at time t, in the backend's dtype, or float16 when half.
+        Foam, the whole surface's (blended from the history by mix), is carried by cascade 0's tile;
+        other cascades' foam tiles are zero."""
         ...
 
-    def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
-        """One foam lattice step at time t: accumulator c skips, continues or restarts by modes[c]."""
+    def accumulate_foam(self, t: float, modes: tuple[int, int]) -> None:
+        """One foam history step at time t: accumulator c skips, continues or restarts by modes[c]."""
         ...
 
     def close(self) -> None: ...

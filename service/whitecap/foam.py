@@ -1,15 +1,16 @@
-"""The foam history rule: what makes foam a pure function of (parameters, seed, t).
+"""The foam history rule: what makes foam a pure function of (parameters, seed, t) (MATH.md §Foam).
 
-Foam accumulates the Jacobian source s(J) on the time lattice t_j = j * step:
-    F(j) = a F(j-1) + (1 - a) s(J(t_j)),   a = exp(-step / decay).
-Two accumulators run half an epoch apart; accumulator c restarts from F = 0 at every lattice index
-r = c R (mod 2R), R = ceil(warmup * decay / step). A frame blends them with triangle weights that
-sum to one and vanish at each restart:  w_c = 1 - |age_c - R| / R,  age_c = (j - c R) mod 2R.
+Foam holds the breaking source s(J) on the time lattice t_j = j * step, decaying between breaks:
+    F(j) = max(a F(j-1), s(J(t_j))),   a = exp(-step / decay).
+Two accumulators run half an epoch apart; accumulator c restarts from F = s at every lattice index
+r = c R (mod 2R), R = ceil(warmup * decay / step). A frame blends them with weights that sum to one
+and count an accumulator only once its history is half the warmup long:
+    w_c = g(age_c), age_c = (j - c R) mod 2R,  g(a) = clamp(2a/R - 1, 0, 1) below R, 1 - g(a - R) above.
 A frame at time t (lattice index L = floor(t / step)) then shows
-    foam(t) = a_t (w_0 F_0(L) + w_1 F_1(L)) + (1 - a_t) s(J(t)),   a_t = exp(-(t - L step) / decay).
+    foam(t) = max(a_t (w_0 F_0(L) + w_1 F_1(L)), s(J(t))),   a_t = exp(-(t - L step) / decay).
 Each F_c(L) is one fixed recursion from its last restart, so a frame's foam is the same bits whether
-frames come in order, out of order or on different workers; and convex combinations of values in
-[0, 1] keep foam in [0, 1] forever.
+frames come in order, out of order or on different workers; and maxima and convex combinations of
+values in [0, 1] keep foam in [0, 1] forever.
 """
 
 import math
@@ -46,9 +47,14 @@ class FoamClock:
     def age(self, accumulator: int, index: int) -> int:
         return (index - accumulator * self.epoch) % (2 * self.epoch)
 
+    def weight(self, age: int) -> float:
+        x = age / self.epoch
+        ramp = min(max(2.0 * (x if x < 1.0 else x - 1.0) - 1.0, 0.0), 1.0)
+        return ramp if x < 1.0 else 1.0 - ramp
+
     def mix(self, t: float) -> FoamMix:
         index = self.lattice(t)
-        weights = tuple(1.0 - abs(self.age(c, index) - self.epoch) / self.epoch for c in (0, 1))
+        weights = tuple(self.weight(self.age(c, index)) for c in (0, 1))
         carry = math.exp(-(t - index * self.step) / self.settings.decay)
         return FoamMix(carry, weights)  # type: ignore[arg-type]
 

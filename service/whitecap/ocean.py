@@ -7,11 +7,12 @@ import numpy as np
 
 from whitecap.backend import Backend
 from whitecap.errors import WhitecapError
-from whitecap.foam import FoamClock
+from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan, build_plan
 from whitecap.report import SeaReport, sea_report
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings, parse_outputs
+from whitecap.surface import bilinear
 
 
 @dataclass(frozen=True)
@@ -45,19 +46,6 @@ class Frame:
         return np.asarray(total)
 
 
-def bilinear(tile: np.ndarray, patch: float, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    n = tile.shape[0]
-    u, v = np.mod(x, patch) * (n / patch), np.mod(y, patch) * (n / patch)
-    i0, j0 = np.floor(u).astype(int) % n, np.floor(v).astype(int) % n
-    fu, fv = u - np.floor(u), v - np.floor(v)
-    i1, j1 = (i0 + 1) % n, (j0 + 1) % n
-    if tile.ndim == 3:
-        fu, fv = fu[..., None], fv[..., None]
-    top = tile[j0, i0] * (1 - fu) + tile[j0, i1] * fu
-    bottom = tile[j1, i0] * (1 - fu) + tile[j1, i1] * fu
-    return top * (1 - fv) + bottom * fv
-
-
 class Ocean:
     def __init__(
         self,
@@ -76,7 +64,7 @@ class Ocean:
         self.plan: OceanPlan = build_plan(sea, self.settings)
         self.backend: Backend = make_backend(backend, self.plan, device)
         self.clock = FoamClock(self.settings.foam)
-        self._foam_done: list[int | None] = [None] * len(self.plan.cascades)
+        self._foam_done: int | None = None
         self._frames = 0
 
     @classmethod
@@ -103,19 +91,19 @@ class Ocean:
             raise WhitecapError("t", f"must be a finite time in seconds, got {t!r}")
         if any(not 0 <= c < len(self.plan.cascades) for c in chosen):
             raise WhitecapError("cascades", f"must be indices below {len(self.plan.cascades)}, got {chosen!r}")
+        mix = self._advance_foam(t) if "foam" in wanted else None
         results = []
         for c in chosen:
-            mix = self._advance_foam(c, t) if "foam" in wanted else None
             results.append(self.backend.compute(c, float(t), wanted, mix, half))
         self._frames += 1
         frame_index = self._frames - 1 if index is None else index
         return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted, chosen)
 
-    def _advance_foam(self, cascade: int, t: float):
+    def _advance_foam(self, t: float) -> FoamMix:
         target = self.clock.lattice(t)
-        for step in self.clock.steps(self._foam_done[cascade], target):
-            self.backend.accumulate_foam(cascade, step.time, step.modes)
-        self._foam_done[cascade] = target
+        for step in self.clock.steps(self._foam_done, target):
+            self.backend.accumulate_foam(step.time, step.modes)
+        self._foam_done = target
         return self.clock.mix(t)
 
     def close(self) -> None:

@@ -80,7 +80,6 @@ class _Cascade:
         self.omega_g = runtime.upload(omega if lanes == 1 else lane_blocks(omega, lanes))
         self.dk = np.float32(2.0 * math.pi / plan.patch)
         self.spacing = np.float32(plan.spacing)
-        self.history_g = [runtime.zeros(4 * size * size) for _ in (0, 1)]
 
 
 class OpenCLBackend:
@@ -110,6 +109,7 @@ class OpenCLBackend:
             self.first_pass, self.second_pass = self.program.inverse_fft_rows_evolved, self.program.inverse_fft_columns
         self.assemble = self.program.assemble_surface
         self.accumulate = self.program.accumulate_foam
+        self.add_strain = self.program.add_cascade_strain
         self.twiddle_g = rt.upload(twiddles(n))
         self.cascades = [_Cascade(rt, c, n, lanes) for c in plan.cascades]
         self.planes_g = rt.zeros(len(PAIRS) * n * n * 8)
@@ -117,9 +117,15 @@ class OpenCLBackend:
         self.outputs_g = {name: rt.zeros(4 if rt.shares_host_memory else 4 * k * n * n) for name, k in CHANNELS.items()}
         self._packings: dict[tuple[str, ...], tuple[Packing, cl.Buffer, cl.Buffer]] = {}
         self.decay = np.float32(FoamClock(self.settings.foam).decay_per_step)
-        foam = self.settings.foam
-        self.foam_range = cltypes.make_float2(foam.threshold, foam.saturation)
+        # whole-surface foam on cascade 0's grid: summed strain (4 planes, foam.cl), two histories
+        self.strain_g = rt.zeros(4 * 4 * n * n)
+        self.history_g = [rt.zeros(4 * n * n) for _ in (0, 1)]
         self.launches = 0
+
+    @property
+    def foam_range(self) -> cltypes.float2:
+        """(threshold, ramp) of the breaking source; the threshold is calibrated on first use."""
+        return cltypes.make_float2(self.plan.foam_threshold, self.settings.foam.ramp)
 
     def _packing(self, fields: tuple[str, ...]) -> tuple[Packing, cl.Buffer, cl.Buffer]:
         if fields not in self._packings:
@@ -179,39 +185,65 @@ class OpenCLBackend:
                 mapped.append(name)
             else:
                 result[name] = np.empty(shape, dtype)
+        foam = mix if cascade == 0 and "foam" in outputs else None
         if self.fuses_height(outputs):
             self._transform(cascade, t, outputs, height=(out["height"], half))
         else:
-            self._assemble(cascade, t, outputs, mix, half, out)
+            if foam:
+                self._strain_of_finer_cascades(t)
+            self._assemble(cascade, t, outputs, foam, half, out)
         for name in outputs:
+            if name == "foam" and not foam:
+                continue
             if name in mapped:
                 rt.record("download", rt.mapped_for_reading(out[name], result[name]))
             else:
                 rt.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
         q.finish()
+        if "foam" in outputs and not foam:
+            result["foam"][...] = 0  # cascade 0 carries the whole surface's foam
         return result
 
     def _assemble(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None, half: bool,
                   out: dict[str, cl.Buffer]) -> None:
         """The transforms, then the surface pass writing every requested output into out."""
+        """The transforms, then the surface pass writing every requested output into out; with mix (cascade
+        0 only), the whole surface's foam, once the finer cascades' strain is in strain_g."""
         n = self.size
         slots_g = self._transform(cascade, t, outputs)
+        if mix is not None:
+            self._add_strain(0, slots_g)
         bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
         mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
-        history = self.cascades[cascade].history_g
         self.runtime.record("surface", self.assemble(
             self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
-            np.int32(bits), np.int32(half), self.foam_range, mix4, *history,
+            np.int32(bits), np.int32(half), self.foam_range, mix4, self.strain_g, *self.history_g,
             *(out[name] for name in ("height", "displacement", "normal", "jacobian", "foam")),
         ))
         self.launches += 1
 
-    def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
+    def _add_strain(self, cascade: int, slots_g: cl.Buffer) -> None:
+        """This cascade's strain (its fields in planes_g) at cascade 0's grid points into strain_g; the
+        finest cascade writes, the others add."""
+        n, plans = self.size, self.plan.cascades
+        ratio = np.float64(plans[0].patch / plans[cascade].patch)
+        first = np.int32(cascade == len(plans) - 1)
+        self.runtime.record("foam strain", self.add_strain(
+            self.runtime.queue, (n, n), None, self.planes_g, slots_g, *self._surface_args(cascade), ratio, first,
+            self.strain_g))
+        self.launches += 1
+
+    def _strain_of_finer_cascades(self, t: float) -> None:
+        for cascade in reversed(range(1, len(self.cascades))):
+            self._add_strain(cascade, self._transform(cascade, t, frozenset({"jacobian"})))
+
+    def accumulate_foam(self, t: float, modes: tuple[int, int]) -> None:
         n = self.size
-        slots_g = self._transform(cascade, t, frozenset({"jacobian"}))
+        self._strain_of_finer_cascades(t)
+        self._add_strain(0, self._transform(0, t, frozenset({"jacobian"})))
         self.runtime.record("foam step", self.accumulate(
-            self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
-            self.foam_range, self.decay, cltypes.make_int2(*modes), *self.cascades[cascade].history_g,
+            self.runtime.queue, (n // self.lanes, n), None, self.strain_g, self.foam_range, self.decay,
+            cltypes.make_int2(*modes), *self.history_g,
         ))
         self.launches += 1
 

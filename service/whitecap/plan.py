@@ -6,12 +6,15 @@ here once, on the host, so every backend and device starts from the same bits.
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from whitecap.errors import WhitecapError
+from whitecap import whitecaps
 from whitecap.random import wave_normals
 from whitecap.sea import SeaState
+from whitecap.sea.constants import CALM_WIND, FULLY_DEVELOPED_WAVE_AGE, GRAVITY
 from whitecap.sea.dispersion import quantise
 from whitecap.settings import OceanSettings
 
@@ -35,7 +38,7 @@ class CascadePlan:
 
     @property
     def variance(self) -> float:
-        """Var[h] of this cascade's field: 2 sum P (MATH.md)."""
+        """Var[h] of this cascade's field: 2 sum P (MATH.md §Amplitudes)."""
         return float(2.0 * self.power.sum())
 
     @property
@@ -55,6 +58,45 @@ class OceanPlan:
     @property
     def variance(self) -> float:
         return sum(c.variance for c in self.cascades)
+
+    @cached_property
+    def foam_threshold(self) -> float:
+        """The Jacobian below which the surface breaks: as set, or calibrated (MATH.md §Foam) so that, on
+        this grid, the fully developed sea in this sea's wind (a sea without wind: this sea itself)
+        shows `coverage` times Monahan's whitecap fraction at that wind."""
+        foam = self.settings.foam
+        if foam.threshold is not None:
+            return foam.threshold
+        u10 = implied_wind(self.sea)
+        reference = fully_developed_reference(self.sea) if self.sea.wind_speed_u10 is not None else None
+        if u10 < CALM_WIND:
+            return whitecaps.NO_FOAM
+        modes = []
+        for c in self.cascades:
+            power = c.power if reference is None else _power(reference, c.kx, c.ky, c.band, c.patch)
+            gain = whitecaps.interpolation_gain(c.kx, c.ky, c.spacing) if c.index else 1.0
+            omega = c.omega if reference is None else reference.dispersion(np.hypot(c.kx, c.ky))
+            modes.append((c.kx, c.ky, power * gain, omega))
+        target = foam.coverage * whitecaps.monahan_coverage(u10)
+        return whitecaps.calibrated_threshold(whitecaps.StrainStatistics.of(modes, self.settings.chop), target,
+                                              foam.ramp, foam.decay, foam.step)
+
+
+def implied_wind(sea: SeaState) -> float:
+    """U10 of the sea: as given, else that of the fully developed sea with the same peak,
+    U10 = 0.855 g / ωp (a sea given by Hs and Tp, or by a table)."""
+    u10 = sea.wind_speed_u10
+    if u10 is not None:
+        return u10
+    return FULLY_DEVELOPED_WAVE_AGE * GRAVITY / sea.peak_omega if sea.peak_omega > 0.0 else 0.0
+
+
+def fully_developed_reference(sea: SeaState) -> SeaState:
+    """The Pierson–Moskowitz sea in this sea's wind, direction, depth and spreading."""
+    u10 = implied_wind(sea)
+    return SeaState(spectrum="pierson-moskowitz", wind_speed=min(u10, 60.0), wind_direction=sea.wind_direction,
+                    depth=sea.depth, spreading=sea.spreading, swell=sea.swell,
+                    small_wave_cutoff=sea.small_wave_cutoff, capillary=sea.capillary)
 
 
 def wave_numbers(size: int, patch: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -80,19 +122,62 @@ def cascade_bands(patches: tuple[float, ...], size: int) -> list[tuple[float, fl
     return list(zip([0.0, *cuts], [*cuts, math.inf]))
 
 
-def _band_limited_density(sea: SeaState, kx: np.ndarray, ky: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+def _cell_offsets(dk: float) -> tuple[np.ndarray, np.ndarray]:
+    offsets = (np.arange(_CELL_SAMPLES) + 0.5) / _CELL_SAMPLES - 0.5
+    ox, oy = np.meshgrid(dk * offsets, dk * offsets)
+    return ox.ravel(), oy.ravel()
+
+
+def band_weight(kx: np.ndarray, ky: np.ndarray, band: tuple[float, float], dk: float) -> np.ndarray:
+    """The fraction of each mode's cell (the dk x dk square about k) that lies in the band lo <= |k| < hi,
+    so that a cascade's modes sample its band's area exactly: a lattice point counted whole just inside
+    a cut over-represents the band there (by about 9 % a few cells out from the origin)."""
     k = np.hypot(kx, ky)
-    psi = sea.directional_spectrum(kx, ky)
-    keep = (k >= band[0]) & (k < band[1]) & (k > 0.0)
+    lo, hi = band
+    inside = ((k >= lo) & (k < hi)).astype(np.float64)
+    reach = dk / math.sqrt(2.0)
+    edge = (np.abs(k - lo) < reach) | (np.abs(k - hi) < reach)
+    if edge.any():
+        ox, oy = _cell_offsets(dk)
+        sub = np.hypot(kx[edge][:, None] + ox, ky[edge][:, None] + oy)
+        inside[edge] = ((sub >= lo) & (sub < hi)).mean(axis=1)
+    return inside
+
+
+_CELL_SAMPLES = 16  # per side of a cell, for band_weight and cell means
+_CELL_MEAN_REACH = 12.0  # |k| / dk below which a finer cascade's density is its cell's mean, not its centre's
+
+
+def _band_limited_density(sea: SeaState, kx: np.ndarray, ky: np.ndarray, band: tuple[float, float],
+                          dk: float) -> np.ndarray:
+    """Ψ sampled for the modes of one cascade's band: the cell's centre value times the part of the cell
+    in the band; within _CELL_MEAN_REACH cells of the origin of a cascade whose band starts above 0, the
+    mean of Ψ over the cell's part in the band, where Ψ ∝ k^-4 changes too fast across a cell for its
+    centre to stand for it (MATH.md §Cascades)."""
+    k = np.hypot(kx, ky)
     nyquist = (kx == kx.min()) | (ky == ky.min())
-    return np.where(keep & ~nyquist, psi, 0.0)
+    psi = np.where((k > 0.0) & ~nyquist, sea.directional_spectrum(kx, ky) * band_weight(kx, ky, band, dk), 0.0)
+    near = (k < _CELL_MEAN_REACH * dk) & (psi > 0.0) if band[0] > 0.0 else np.zeros_like(nyquist)
+    if near.any():
+        ox, oy = _cell_offsets(dk)
+        sx, sy = kx[near][:, None] + ox, ky[near][:, None] + oy
+        sub = np.hypot(sx, sy)
+        psi[near] = (sea.directional_spectrum(sx, sy) * ((sub >= band[0]) & (sub < band[1]))).mean(axis=1)
+    return psi
+
+
+def _power(sea: SeaState, kx: np.ndarray, ky: np.ndarray, band: tuple[float, float], patch: float) -> np.ndarray:
+    """Per-mode variance P(k) = Ψ Δk² / 2 of the sea within the band, unscaled."""
+    dk = 2.0 * math.pi / patch
+    return _band_limited_density(sea, kx, ky, band, dk) * dk**2 / 2.0
 
 
 def build_plan(sea: SeaState, settings: OceanSettings) -> OceanPlan:
     patches, size = settings.patches, settings.size
     bands = cascade_bands(patches, size)
     grids = [wave_numbers(size, patch) for patch in patches]
-    densities = [_band_limited_density(sea, g[2], g[3], band) for g, band in zip(grids, bands)]
+    densities = [_band_limited_density(sea, g[2], g[3], band, 2.0 * math.pi / patch)
+                 for g, band, patch in zip(grids, bands, patches)]
     raw = sum(float(psi.sum()) * (2.0 * math.pi / patch) ** 2 for psi, patch in zip(densities, patches))
     scale = _target_scale(sea, raw)
     cascades = []

@@ -38,7 +38,7 @@ class ReferenceBackend:
         self.plan = plan
         self.settings = plan.settings
         n = self.settings.size
-        self.foam = [[np.zeros((n, n)), np.zeros((n, n))] for _ in plan.cascades]
+        self.foam = [np.zeros((n, n)), np.zeros((n, n))]  # the two history accumulators, on cascade 0's grid
         self.decay = FoamClock(self.settings.foam).decay_per_step
 
     def fields(self, cascade: int, t: float, names: tuple[str, ...]) -> dict[str, np.ndarray]:
@@ -55,23 +55,36 @@ class ReferenceBackend:
                 half: bool = False) -> dict[str, np.ndarray]:
         s = self.settings
         f = self._fields_for(cascade, t, outputs)
-        foam = (mix, *self.foam[cascade], s.foam.threshold, s.foam.saturation) if mix else None
         spacing = self.plan.cascades[cascade].spacing
-        result = surface.assemble(f, outputs, s.chop, spacing, s.normals == "spectral", foam)
+        result = surface.assemble(f, outputs, s.chop, spacing, s.normals == "spectral")
+        if "foam" in outputs:
+            result["foam"] = (surface.foam_of(mix, *self.foam, self.breaking(t)) if cascade == 0 and mix
+                              else np.zeros((s.size, s.size)))
         return {name: values.astype(np.float16) for name, values in result.items()} if half else result
 
-    def accumulate_foam(self, cascade: int, t: float, modes: tuple[int, int]) -> None:
-        s = self.settings
-        f = self._fields_for(cascade, t, frozenset({"jacobian"}))
-        spacing = self.plan.cascades[cascade].spacing
-        source = surface.foam_source(
-            surface.jacobian(f, s.chop, spacing, s.normals == "spectral"), s.foam.threshold, s.foam.saturation
-        )
+    def whole_surface_strain(self, t: float) -> np.ndarray:
+        """(N, N, 4) summed strains of every cascade at cascade 0's grid points (MATH.md §Foam)."""
+        s, first = self.settings, self.plan.cascades[0]
+        x = np.arange(s.size) * first.spacing
+        xs, ys = np.meshgrid(x, x)
+        total = np.zeros((s.size, s.size, 4))
+        for c in self.plan.cascades:
+            f = self._fields_for(c.index, t, frozenset({"jacobian"}))
+            total += surface.bilinear(surface.strain(f, s.chop, c.spacing, s.normals == "spectral"), c.patch, xs, ys)
+        return total
+
+    def breaking(self, t: float) -> np.ndarray:
+        foam = self.settings.foam
+        return surface.foam_source(surface.strain_jacobian(self.whole_surface_strain(t)), self.plan.foam_threshold,
+                                   foam.ramp)
+
+    def accumulate_foam(self, t: float, modes: tuple[int, int]) -> None:
+        source = self.breaking(t)
         for c, mode in enumerate(modes):
             if mode == CONTINUE:
-                self.foam[cascade][c] = self.decay * self.foam[cascade][c] + (1.0 - self.decay) * source
+                self.foam[c] = np.maximum(self.decay * self.foam[c], source)
             elif mode == RESTART:
-                self.foam[cascade][c] = (1.0 - self.decay) * source
+                self.foam[c] = source
 
     def close(self) -> None:
         pass

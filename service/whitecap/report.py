@@ -12,7 +12,7 @@ class SeaReport:
     hs_grid: float  # 4 sigma of the discrete field, m
     m0: float  # m^2
     tp: float | None  # s
-    missed_energy: float  # fraction of m0 the grid does not hold (before any target-Hs scaling)
+    missed_energy: float  # fraction of m0 the grid does not hold (before any target-Hs scaling); < 0: an excess
     expected_max_crest: float  # expected largest elevation in one tile of the largest patch, m
     height_bound: float  # guaranteed max |h| over all x and t, m (sum of amplitudes)
     cascade_hs: tuple[float, ...]  # 4 sigma of each cascade, m
@@ -31,7 +31,7 @@ def sea_report(plan: OceanPlan) -> SeaReport:
         hs_grid=4.0 * sigma,
         m0=m0,
         tp=sea.tp,
-        missed_energy=min(max(missed, 0.0), 1.0),
+        missed_energy=min(missed, 1.0),
         expected_max_crest=sigma * math.sqrt(2.0 * math.log(max(_waves_per_tile(plan), 1.0))) if sigma else 0.0,
         height_bound=sum(c.amplitude_sum for c in plan.cascades),
         cascade_hs=tuple(4.0 * math.sqrt(c.variance) for c in plan.cascades),

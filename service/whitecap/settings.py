@@ -3,7 +3,7 @@
 import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from whitecap.errors import WhitecapError
 
@@ -16,21 +16,21 @@ CASCADE_RATIO = 1.0 + math.sqrt(19.0)
 
 
 class FoamSettings(BaseModel):
-    """Foam = Jacobian source accumulated on a fixed time lattice with exponential decay."""
+    """Whitecap coverage from the folding of the whole surface (MATH.md §Foam): a texel breaks where the
+    Jacobian J of all cascades' summed displacement falls below the threshold; its foam then decays
+    with the e-folding time `decay`. The threshold is calibrated so that the sea's mean foam is
+    `coverage` times Monahan and O'Muircheartaigh's (1980) whitecap fraction, unless given."""
 
     model_config = ConfigDict(frozen=True, extra="forbid")
 
-    decay: float = Field(1.5, gt=0.0, le=60.0, description="e-folding time of foam, s")
-    step: float = Field(0.25, gt=0.0, le=10.0, description="lattice step of the accumulation, s")
-    threshold: float = Field(0.5, ge=-2.0, le=2.0, description="Jacobian below which foam starts")
-    saturation: float = Field(-0.2, ge=-4.0, le=2.0, description="Jacobian at which the source is 1")
+    coverage: float = Field(1.0, ge=0.0, le=10.0,
+                            description="whitecap coverage as a multiple of Monahan's observed fraction (1 = nature)")
+    decay: float = Field(3.5, gt=0.0, le=60.0, description="e-folding time of a whitecap's foam, s")
+    step: float = Field(0.25, gt=0.0, le=10.0, description="time step of the foam history, s")
+    threshold: float | None = Field(None, ge=-2.0, le=1.0,
+                                    description="Jacobian below which the surface breaks (default: calibrated)")
+    ramp: float = Field(0.1, gt=0.0, le=2.0, description="Jacobian span over which breaking grows from 0 to full")
     warmup: float = Field(6.0, gt=0.0, le=100.0, description="history kept, in decay times")
-
-    @model_validator(mode="after")
-    def _ordered(self) -> "FoamSettings":
-        if not self.saturation < self.threshold:
-            raise ValueError("foam.saturation must be below foam.threshold")
-        return self
 
 
 class OceanSettings(BaseModel):

@@ -66,7 +66,7 @@ def test_cos2s_normaliser_is_exact(s):
 
 def test_mitsuyasu_and_hasselmann_exponents():
     age = 1.4
-    sp = 11.5 * age**2.5  # 11.5 (g/(ωp U))^−2.5
+    sp = 11.5 * age**-2.5  # 11.5 (U ωp/g)^−2.5
     r = np.array([0.5, 1.0, 2.0])
     np.testing.assert_allclose(spreading.mitsuyasu_s(r, age), [sp * 0.5**5, sp, sp * 2**-2.5], rtol=1e-14)
     mu = -2.33 - 1.45 * (age - 1.17)
@@ -85,3 +85,41 @@ def test_swell_narrows_the_spreading(name):
     r = np.array([1.0])
     peaks = [float(spread(name, r, np.array([0.0]), swell)[0]) for swell in (0.0, 0.5, 1.0)]
     assert peaks[0] < peaks[1] < peaks[2]
+
+
+def _independent(name: str, r: float, theta: float, age: float) -> float:
+    """Each spreading option's D(θ) written out from its source, with its own normaliser."""
+    def cos2s_of(s: float) -> float:
+        return abs(math.cos(theta / 2)) ** (2 * s) * math.gamma(s + 1) / (2 * math.sqrt(math.pi) * math.gamma(s + 0.5))
+
+    t = math.remainder(theta, 2 * math.pi)
+    if name == "cos2":
+        return 2 / math.pi * math.cos(t) ** 2 if abs(t) <= math.pi / 2 else 0.0
+    if name == "cos2-symmetric":
+        return math.cos(t) ** 2 / math.pi
+    if name == "donelan-banner":
+        beta = 2.61 * r**1.3 if r < 0.95 else 2.28 * r**-1.3 if r < 1.6 else 10 ** (-0.4 + 0.8393 * math.exp(-0.567 * math.log(r * r)))
+        return beta / (2 * math.tanh(beta * math.pi)) / math.cosh(beta * t) ** 2
+    if name == "mitsuyasu":  # Mitsuyasu 1975 as Horvath 2015 gives it
+        sp = 11.5 * age**-2.5
+        return cos2s_of(sp * r**5 if r <= 1 else sp * r**-2.5)
+    mu = -2.33 - 1.45 * (age - 1.17)  # hasselmann, Hasselmann 1980
+    return cos2s_of(6.97 * r**4.06 if r < 1 else 9.77 * r**mu)
+
+
+@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("age", [0.855, 1.9])
+def test_each_option_matches_its_formula(name, age):
+    ratios, thetas = (0.5, 0.97, 1.0, 1.3, 2.2, 4.0), (-2.5, -0.7, 0.0, 0.3, 1.2, 3.0)
+    got = spread(name, np.array(ratios)[:, None], np.array(thetas)[None, :], 0.0, age)
+    want = [[_independent(name, r, t, age) for t in thetas] for r in ratios]
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-300)
+
+
+def test_young_mitsuyasu_sea_spreads_broadly():
+    from whitecap.sea import SeaState
+
+    sea = SeaState(wind_speed=15.0, fetch=1e5, spreading="mitsuyasu")
+    age = 15.0 * sea.peak_omega / 9.81
+    assert 11.5 * age**-2.5 == pytest.approx(5.46, abs=0.05)
+    assert float(spreading.mitsuyasu_s(np.array(1.0), age)) == pytest.approx(5.46, abs=0.05)

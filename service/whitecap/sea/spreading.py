@@ -81,9 +81,10 @@ def cos2s(s: np.ndarray, theta: np.ndarray) -> np.ndarray:
 
 
 def mitsuyasu_s(ratio: np.ndarray, wave_age: float) -> np.ndarray:
-    """s = sp r⁵ (r ≤ 1), sp r^−2.5 (r > 1), sp = 11.5 (g/(ωp U))^−2.5 = 11.5 (U ωp/g)^2.5."""
+    """s = sp r⁵ (r ≤ 1), sp r^−2.5 (r > 1), sp = 11.5 (U ωp/g)^−2.5 (Mitsuyasu 1975; Horvath 2015):
+    young seas (large U ωp/g) spread broadly."""
     r = np.asarray(ratio, dtype=np.float64)
-    sp = 11.5 * wave_age**2.5
+    sp = 11.5 * wave_age**-2.5
     return np.piecewise(r, [r <= 1.0], [lambda x: sp * x**5, lambda x: sp * x**-2.5])
 
 
