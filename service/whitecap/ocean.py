@@ -7,6 +7,7 @@ import numpy as np
 
 from whitecap.backend import Backend
 from whitecap.errors import WhitecapError
+from whitecap.limits import time_in_range, time_range_text
 from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan, build_plan
 from whitecap.report import SeaReport, sea_report
@@ -87,8 +88,8 @@ class Ocean:
         engine, which is quicker than converting afterwards."""
         wanted = parse_outputs(outputs)
         chosen = tuple(range(len(self.plan.cascades))) if cascades is None else tuple(cascades)
-        if not np.isfinite(t):
-            raise WhitecapError("t", f"must be a finite time in seconds, got {t!r}")
+        if not time_in_range(t):
+            raise WhitecapError("t", f"{time_range_text()}, got {t!r}")
         if any(not 0 <= c < len(self.plan.cascades) for c in chosen):
             raise WhitecapError("cascades", f"must be indices below {len(self.plan.cascades)}, got {chosen!r}")
         mix = self._advance_foam(t) if "foam" in wanted else None
