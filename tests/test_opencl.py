@@ -1,4 +1,4 @@
-"""Each kernel stage against the float64 reference, on every OpenCL device (tolerances from issue 2)."""
+"""Each kernel stage against the float64 reference, on every OpenCL device, with tolerances per dtype."""
 
 import os
 
