@@ -1,5 +1,9 @@
 """Every kernel test runs on every usable OpenCL device (restrict with WHITECAP_TEST_DEVICES=0:0,1:0), with
-each FFT strategy the device can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy)."""
+each FFT strategy the device can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy).
+
+Tiers (pyproject's addopts run the fast one alone): `-m stress` the slow tests, marked in their modules or
+named in STRESS_TIER below; `-m browser` every test that uses the `browser` fixture (Playwright driving
+headless Chromium); `-m ""` all of them."""
 
 import os
 
@@ -13,6 +17,20 @@ LARGEST_TESTED_SIZE = 2048
 
 settings.register_profile("ci", deadline=None, suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("ci")
+
+STRESS_TIER = (  # node-id prefixes of slow tests in modules that are otherwise fast
+    "tests/test_opencl.py::test_large_grids_match_the_reference",
+    "tests/bench/test_bench_command.py::test_quick_run",
+)
+
+
+@pytest.hookimpl(tryfirst=True)  # before the -m selection, which reads these markers
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    for item in items:
+        if "browser" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.browser)
+        if item.nodeid.startswith(STRESS_TIER):
+            item.add_marker(pytest.mark.stress)
 
 
 def opencl_devices() -> list:

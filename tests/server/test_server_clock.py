@@ -1,6 +1,7 @@
 """The shared clock (set t, pause, resume, rate) and sea-state changes that every consumer learns of."""
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 import pytest
@@ -17,11 +18,23 @@ def test_pause_set_t_and_rate(start_service, device):
         assert float(now.headers["x-whitecap-t"]) == 100.0 and int(now.headers["x-whitecap-frame"]) >= 0
         assert now.content == client.tile_response("height", t=100.0).content  # live and archive agree at rest
         client.set_clock(paused=False, rate=2.0)
-        wall0, sim0 = time.monotonic(), client.clock()["t"]
-        while (state := client.clock())["t"] < sim0 + 1.0:
-            assert time.monotonic() - wall0 < 10.0, "the clock does not run"
-        rate = (state["t"] - sim0) / (time.monotonic() - wall0)
-        assert state["rate"] == 2.0 and 1.6 < rate < 2.2, rate
+        first = last = bracketed(client.clock)
+        while last[1]["t"] < first[1]["t"] + 1.0:
+            assert last[2] - first[0] < 10.0, "the clock does not run"
+            last = bracketed(client.clock)
+        # the service read its clock inside each request: the wall time between its two readings lies
+        # between the client's inner and outer intervals, so the rate bounds the advance exactly
+        advance = last[1]["t"] - first[1]["t"]
+        assert last[1]["rate"] == 2.0
+        assert 2.0 * (last[0] - first[2]) <= advance <= 2.0 * (last[2] - first[0]), (first, last)
+
+
+def bracketed(read: Callable[[], dict]) -> tuple[float, dict, float]:
+    """(monotonic time before, read(), monotonic time after): the service, a process on this machine,
+    reads the same monotonic clock."""
+    before = time.monotonic()
+    value = read()
+    return before, value, time.monotonic()
 
 
 def test_a_paused_stream_shows_the_paused_time(start_service, device):
