@@ -1,5 +1,6 @@
 """The NumPy offscreen renderer: a glint towards the sun's mirror direction, a calm sea that mirrors the
-sky, foam that brightens the folds (J < 0), finite pictures far from the origin."""
+sky, foam that whitens the folds (J < 0) over the fraction its coverage says, finite pictures far from
+the origin."""
 
 import dataclasses
 import math
@@ -11,6 +12,7 @@ import pytest
 
 from whitecap import Ocean, SeaState
 from whitecap.render import Camera, Sun, View
+from whitecap.render.lighting import mean_fresnel, roughness_floor
 from whitecap.render.numpy_renderer import NumpyRenderer
 from whitecap.render.scene import scene_from_ocean
 
@@ -71,7 +73,10 @@ def test_a_calm_sea_mirrors_the_sky(device, tmp_path):
     reflected = luminance(layers.radiance[rows[inside], cols[inside]])
     sky = luminance(layers.radiance[mirror_rows[inside], cols[inside]])
     cosine = -d[rows[inside], cols[inside], 2]
-    fresnel = 0.02 + 0.98 * (1.0 - cosine) ** 5
+    # Cox and Munk's clean calm sea still has slopes: the mirror's Fresnel averaged over them
+    floor = roughness_floor(calm.slope_variance(), np.zeros(2), calm.wind_speed, calm.wind_direction)
+    azimuth = math.radians(60.0)
+    fresnel = mean_fresnel(cosine, np.sqrt(floor[0] * math.cos(azimuth) ** 2 + floor[1] * math.sin(azimuth) ** 2))
     assert np.corrcoef(reflected, fresnel * sky)[0, 1] > 0.98
     assert np.all(reflected >= 0.9 * fresnel * sky)  # the reflection, plus light from inside the water
     assert np.median(np.abs(reflected - fresnel * sky) / reflected) < 0.35
@@ -96,10 +101,11 @@ def test_foam_brightens_the_folds(device, tmp_path):
     folded = bilinear(jacobian, 200.0, x, y) < 0.0
     assert folded.sum() > 10, "the test sea must fold somewhere in view"
     gain = luminance(with_foam.radiance[water]) - luminance(without.radiance[water])
-    assert np.all(gain[folded] > 1e-3) and np.mean(gain[folded]) > 0.05
-    smooth = bilinear(jacobian, 200.0, x, y) > 1.0
-    foam_there = bilinear(foamy.cascades[0].foam, 200.0, x, y) < 1e-3
-    assert (smooth & foam_there).sum() > 20 and np.abs(gain[smooth & foam_there]).max() < 0.01
+    # white over the fraction of each texel its coverage says: most folded pixels, and strongly on average
+    covered = bilinear(foamy.cascades[0].foam, 200.0, x[folded], y[folded]).mean()
+    assert (gain[folded] > 1e-3).mean() > 0.8 * covered and np.mean(gain[folded]) > 0.05
+    sparse = bilinear(foamy.cascades[0].foam, 200.0, x, y) < 0.01  # foam there covers under 1 %
+    assert sparse.sum() > 100 and (np.abs(gain[sparse]) > 1e-3).mean() < 0.1
 
 
 def test_far_from_the_origin_the_picture_has_no_holes(device, tmp_path):

@@ -7,7 +7,8 @@ export const OPTICS = {
   foamAlbedo: 0.85,
   exposure: 1.2,
 };
-export const PATTERN_PERIOD = 128;  // m, of the foam streak pattern (pattern.py)
+export const FOAM_CELL = [3.0, 0.75];  // m along and across the wind, of the foam's streaks (foam_detail.py)
+export const FOAM_LATTICE = 256;  // cells per period of the streak lattice
 const MIN_SLOPE_VARIANCE = 2e-4;
 const GRAVITY = 9.81;
 
@@ -21,6 +22,15 @@ export function coxMunk(windSpeed, windDirection) {
 // The sea's wind, or that of a fully developed Pierson-Moskowitz sea of this Hs (Hs = 0.21 U^2 / g).
 export function windFor(windSpeed, hs) {
   return windSpeed ?? Math.sqrt(Math.max(hs, 0) * GRAVITY / 0.21);
+}
+
+// The foam lattice's axes (along, across the wind) as a column-major mat2, and the origin at world (x, y)
+// in lattice cells modulo the lattice (foam_detail.py's wind_axes and lattice_offset).
+export function foamLattice(windDirection, x, y) {
+  const a = (windDirection * Math.PI) / 180;
+  const [c, s] = [Math.cos(a), Math.sin(a)];
+  const mod = (v) => ((v % FOAM_LATTICE) + FOAM_LATTICE) % FOAM_LATTICE;
+  return { axes: [c, s, -s, c], offset: [mod((c * x + s * y) / FOAM_CELL[0]), mod((-s * x + c * y) / FOAM_CELL[1])] };
 }
 
 // shown: [[sx, sy]] per cascade drawn; dropped: [sx, sy] summed over those left out.

@@ -1,11 +1,19 @@
 // WebGL2: the background pass (sky, and the sea past the grid) and the projected-grid water pass.
 import { basis, projectedGrid } from './projgrid.js';
-import { OPTICS, PATTERN_PERIOD } from './optics.js';
+import { levelCount, pyramid } from './mips.js';
+import { foamLattice, OPTICS } from './optics.js';
 import { BACKGROUND_FRAGMENT, BACKGROUND_VERTEX, MAX_CASCADES, OCEAN_FRAGMENT, OCEAN_VERTEX } from './shaders/ocean.js';
 import { skyMap, sunDirection, sunIrradiance } from './sky.js';
+import { floats, slopeMoments } from './tiles.js';
 
-const TEXTURES = { displacement: ['RGB16F', 'RGB', 3], normal: ['RGB16F', 'RGB', 3], foam: ['R16F', 'RED', 1] };
-const UNITS = { uSky: 0, uDisplacement: 1, uNormal: 2, uFoam: 3 };
+// Texture arrays (one layer per cascade, every mip level) and what each holds of a tile.
+const TEXTURES = {
+  displacement: { internal: 'RGB16F', format: 'RGB', components: 3, texels: floats },
+  moments: { internal: 'RGBA16F', format: 'RGBA', components: 4, texels: slopeMoments },
+  foam: { internal: 'R16F', format: 'RED', components: 1, texels: floats },
+};
+const TEXTURE_OF = { displacement: 'displacement', normal: 'moments', foam: 'foam' };  // tile channel: texture
+const UNITS = { uSky: 0, uDisplacement: 1, uMoments: 2, uFoam: 3 };
 const mod = (x, p) => ((x % p) + p) % p;
 
 function compile(gl, type, source) {
@@ -32,7 +40,7 @@ function program(gl, vertex, fragment) {
 
 export class Renderer {
   constructor(canvas, { gridStep = 4 } = {}) {
-    const gl = canvas.getContext('webgl2', { antialias: false });
+    const gl = canvas.getContext('webgl2', { antialias: true });
     if (!gl) throw new Error('this browser has no WebGL2');
     this.gl = gl;
     this.canvas = canvas;
@@ -45,7 +53,6 @@ export class Renderer {
     this.layers = 0;
     this.size = 0;
     this.gridShape = null;
-    this.skyTexture = gl.createTexture();
     this.setSun(25, 0);
   }
 
@@ -55,11 +62,16 @@ export class Renderer {
     this.sunIrradiance = sunIrradiance(this.sun);
     const sky = skyMap(this.sun);
     this.skyIrradiance = sky.irradiance;
+    // Reflections read the sky's mip levels, blurred by the slopes a pixel does not resolve.
+    const levels = pyramid({ width: sky.columns, height: sky.rows, components: 4, data: sky.texels });
+    if (this.skyTexture) gl.deleteTexture(this.skyTexture);
+    this.skyTexture = gl.createTexture();
     gl.bindTexture(gl.TEXTURE_2D, this.skyTexture);
-    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA32F, sky.columns, sky.rows, 0, gl.RGBA, gl.FLOAT, sky.texels);
-    const filter = this.linearFloat ? gl.LINEAR : gl.NEAREST;
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, filter);
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, filter);
+    const internal = this.linearFloat ? gl.RGBA32F : gl.RGBA16F;  // float32 filters only with the extension
+    gl.texStorage2D(gl.TEXTURE_2D, levels.length, internal, sky.columns, sky.rows);
+    levels.forEach((level, i) => gl.texSubImage2D(gl.TEXTURE_2D, i, 0, 0, level.width, level.height, gl.RGBA, gl.FLOAT, level.data));
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.REPEAT);
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
   }
@@ -68,12 +80,12 @@ export class Renderer {
   allocate(size, layers) {
     if (size === this.size && layers === this.layers) return;
     const gl = this.gl;
-    for (const [name, [internal]] of Object.entries(TEXTURES)) {
+    for (const [name, { internal }] of Object.entries(TEXTURES)) {
       if (this.textures[name]) gl.deleteTexture(this.textures[name]);
       const texture = gl.createTexture();
       gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, 1, gl[internal], size, size, layers);
-      gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR);
+      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, levelCount(size), gl[internal], size, size, layers);
+      gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.REPEAT);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_T, gl.REPEAT);
@@ -83,13 +95,16 @@ export class Renderer {
     this.layers = layers;
   }
 
+  // A tile into its cascade's layer, every mip level (a normal tile goes in as its slope moments).
   upload(tile) {
     const gl = this.gl;
-    const [, format] = TEXTURES[tile.channel];
-    gl.bindTexture(gl.TEXTURE_2D_ARRAY, this.textures[tile.channel]);
+    const name = TEXTURE_OF[tile.channel];
+    const { format, components, texels } = TEXTURES[name];
+    gl.bindTexture(gl.TEXTURE_2D_ARRAY, this.textures[name]);
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
-    gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, 0, 0, 0, tile.cascade, tile.width, tile.height, 1, gl[format],
-      tile.dtype === 'f16' ? gl.HALF_FLOAT : gl.FLOAT, tile.data);
+    const levels = pyramid({ width: tile.width, height: tile.height, components, data: texels(tile) });
+    levels.forEach((level, i) => gl.texSubImage3D(gl.TEXTURE_2D_ARRAY, i, 0, 0, tile.cascade, level.width, level.height, 1,
+      gl[format], gl.FLOAT, level.data));
   }
 
   resize() {
@@ -144,7 +159,7 @@ export class Renderer {
     gl.uniform1i(at('uSky'), UNITS.uSky);
   }
 
-  // camera: {position, yaw, pitch, fov}; water: {shown, patches, bounds, underEye, variances, floor, depth}.
+  // camera: {position, yaw, pitch, fov}; water: {shown, patches, bounds, underEye, variances, floor, depth, windDirection}.
   draw(camera, water) {
     const gl = this.gl;
     this.resize();
@@ -200,7 +215,6 @@ export class Renderer {
     gl.uniform1fv(at('uLayer'), pad(shown, 1));
     gl.uniform1fv(at('uPatch'), pad(shown.map((c) => water.patches[c]), 1));
     gl.uniform2fv(at('uOffset'), pad(offsets, 2));
-    gl.uniform2fv(at('uCascadeVariance'), pad(shown.flatMap((c) => water.variances[c]), 2));
     gl.uniform1f(at('uTexels'), this.size);
     gl.uniform4fv(at('uCorners'), new Float32Array(grid.corners.flat()));
     gl.uniformMatrix4fv(at('uViewProjection'), true, new Float32Array(grid.viewProjection));
@@ -208,9 +222,13 @@ export class Renderer {
     gl.uniform1f(at('uUnderEye'), water.underEye);
     gl.uniform1f(at('uRSafe'), grid.rSafe);
     gl.uniform3fv(at('uEye'), [0, 0, view.position[2]]);
-    gl.uniform1f(at('uPixelAngle'), (2 * Math.tan((view.fov * Math.PI) / 360)) / this.canvas.height);
+    const pixelAngle = (2 * Math.tan((view.fov * Math.PI) / 360)) / this.canvas.height;
+    gl.uniform1f(at('uPixelAngle'), pixelAngle);
+    gl.uniform1f(at('uCellAngle'), this.gridStep * pixelAngle);
     gl.uniform2fv(at('uRoughFloor'), water.floor);
-    gl.uniform2fv(at('uPatternOffset'), [mod(view.position[0], PATTERN_PERIOD), mod(view.position[1], PATTERN_PERIOD)]);
+    const lattice = foamLattice(water.windDirection, view.position[0], view.position[1]);
+    gl.uniformMatrix2fv(at('uWindAxes'), false, lattice.axes);
+    gl.uniform2fv(at('uLatticeOffset'), lattice.offset);
     gl.depthFunc(gl.LESS);
     gl.bindVertexArray(this.gridVao);
     gl.drawElements(gl.TRIANGLES, this.indexCount, gl.UNSIGNED_INT, 0);

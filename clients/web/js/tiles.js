@@ -27,6 +27,14 @@ export function valueAt(tile, index) {
   return tile.dtype === 'f16' ? HALF[tile.data[index]] : tile.data[index];
 }
 
+// The tile's values as float32 (float16 decoded).
+export function floats(tile) {
+  if (tile.dtype !== 'f16') return tile.data;
+  const out = new Float32Array(tile.data.length);
+  for (let i = 0; i < out.length; i++) out[i] = HALF[tile.data[i]];
+  return out;
+}
+
 export function finite(tile) {
   for (let i = 0; i < tile.data.length; i++) if (!Number.isFinite(valueAt(tile, i))) return false;
   return true;
@@ -63,6 +71,19 @@ export function sample(tile, patch, x, y, k) {
   const top = at(i0, j0) * (1 - fu) + at(i1, j0) * fu;
   const bottom = at(i0, j1) * (1 - fu) + at(i1, j1) * fu;
   return top * (1 - fv) + bottom * fv;
+}
+
+// Slope x, y and their squares (4 per texel) of a normal tile, whose mip levels give each pixel its mean
+// slope and, as E[s^2] - E[s]^2, the variance the level averaged away (lighting.py's slope_moments).
+export function slopeMoments(tile) {
+  const values = floats(tile);
+  const out = new Float32Array((values.length / 3) * 4);
+  for (let i = 0, o = 0; i < values.length; i += 3, o += 4) {
+    const nz = Math.max(values[i + 2], 1e-3);
+    const [x, y] = [-values[i] / nz, -values[i + 1] / nz];
+    out.set([x, y, x * x, y * y], o);
+  }
+  return out;
 }
 
 // Mean-square slopes [x, y] of a normal tile: slope = -n_xy / n_z.

@@ -46,7 +46,8 @@ export class Water {
     const dropped = this.cascades.map((c) => c.index).filter((c) => !drawn.includes(c))
       .reduce((sum, c) => [sum[0] + this.variances[c][0], sum[1] + this.variances[c][1]], [0, 0]);
     const floor = roughnessFloor(drawn.map((c) => this.variances[c]), dropped, this.windSpeed, this.windDirection);
-    return { shown: drawn, patches: this.patches, bounds: bounds(displacements), underEye, variances: this.variances, floor, depth: this.depth };
+    return { shown: drawn, patches: this.patches, bounds: bounds(displacements), underEye, variances: this.variances, floor, depth: this.depth,
+      windDirection: this.windDirection };
   }
 
   setVariance(cascade, normalTile) {

@@ -1,12 +1,15 @@
 """The paper's water lighting (section 4, steps 8-10), vectorised over pixels; mirrored by the GLSL in
 clients/web/js/shaders/lighting.js.
 
-    I = F L_sky + (1 - F) L_sea + I_sun,  then foam layers blended over it by the foam tile,
+    I = (1 - W) (F L_sky + (1 - F) L_sea + I_sun) + W L_foam,
 
-F: Schlick's Fresnel; L_sky: the sky map along the reflected ray; L_sea: light scattered up out of the
-water, attenuated by depth; I_sun: Bruneton's Gaussian-slope glint (eq. 30) whose slope variance
-follows eq. 35, sigma^2 = lerp(a, b, log2(C / v_z)), v the unit vector to the eye, applied per
-cascade with C its pixel footprint in texels (see `unresolved`).
+F: Schlick's Fresnel averaged over the unresolved slopes; L_sky: the sky map along the reflected ray,
+read blurred by those slopes; L_sea: light scattered up out of the water, attenuated by depth; I_sun:
+Bruneton's Gaussian-slope glint (eq. 30); W: the whitecap coverage of the pixel, L_foam: white foam.
+The geometry-to-BRDF transition (Bruneton, Neyret, Holzschuch 2010, which eq. 35 follows) comes from
+the tiles' mip levels: each cascade's slope moments (s, s^2) are read at the pixel's footprint, the
+mean slope shades the normal and the variance E[s^2] - E[s]^2 that the level averaged away widens
+the BRDF, so a cascade's waves move into the roughness exactly as they shrink below the pixel.
 """
 
 import math
@@ -14,7 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from whitecap.render.sky import sample_map, sun_irradiance
+from whitecap.render.sky import sample_sky, sun_irradiance
 
 WATER_R0 = 0.02  # reflectance of water at normal incidence
 WATER_IOR = 1.333
@@ -30,15 +33,6 @@ class Optics:
     exposure: float = 1.2
 
 
-@dataclass(frozen=True)
-class Roughness:
-    """Slope variances (x, y) for the glint: `floor` is always in the BRDF (what the tiles shown lack),
-    `cascades[c]` moves from cascade c's normals into it as the pixel stops resolving that cascade."""
-
-    floor: tuple[float, float]
-    cascades: tuple[tuple[float, float], ...]
-
-
 def cox_munk(wind_speed: float, wind_direction: float) -> np.ndarray:
     """Mean-square slopes (x, y) of a clean sea surface (Cox & Munk 1954), rotated into world axes."""
     upwind, crosswind = 3.16e-3 * wind_speed, 0.003 + 1.92e-3 * wind_speed
@@ -46,28 +40,42 @@ def cox_munk(wind_speed: float, wind_direction: float) -> np.ndarray:
     return np.array([upwind * c * c + crosswind * s * s, upwind * s * s + crosswind * c * c])
 
 
+def slopes_of(normal: np.ndarray) -> np.ndarray:
+    """Slopes (..., 2) of unit normals (..., 3): -n_xy / n_z."""
+    normal = np.asarray(normal, float)
+    return -normal[..., :2] / np.maximum(normal[..., 2:], 1e-3)
+
+
 def tile_slope_variance(normal: np.ndarray) -> np.ndarray:
-    """Mean-square slopes (x, y) that one cascade's normal tile holds: slope = -n_xy / n_z."""
-    n = np.asarray(normal, float).reshape(-1, 3)
-    slopes = -n[:, :2] / np.maximum(n[:, 2:], 1e-3)
+    """Mean-square slopes (x, y) that one cascade's normal tile holds."""
+    slopes = slopes_of(normal).reshape(-1, 2)
     return np.mean(slopes * slopes, axis=0)
 
 
-def roughness(shown: np.ndarray, dropped: np.ndarray, wind_speed: float, wind_direction: float) -> Roughness:
-    """shown: (C, 2) slope variances of the cascades drawn; dropped: (2,) those of the cascades left out.
-    What the simulation lacks (Cox-Munk minus all tiles, at least 5 % of Cox-Munk) and the dropped
-    cascades form the floor."""
+def slope_moments(normal: np.ndarray) -> np.ndarray:
+    """(N, N, 4): slope x, y and their squares, the tile whose mip levels give each pixel its mean slope and,
+    as E[s^2] - E[s]^2, the variance of the slopes the level averaged away (LEAN mapping)."""
+    slopes = slopes_of(normal)
+    return np.concatenate([slopes, slopes * slopes], axis=-1)
+
+
+def roughness_floor(shown: np.ndarray, dropped: np.ndarray, wind_speed: float, wind_direction: float) -> np.ndarray:
+    """Slope variances (x, y) always in the BRDF: what the simulation lacks (Cox-Munk minus all tiles, at
+    least 5 % of Cox-Munk) and the cascades left out. shown: (C, 2) of the cascades drawn; dropped: (2,)."""
     shown = np.asarray(shown, float).reshape(-1, 2)
     total = cox_munk(wind_speed, wind_direction)
     tail = np.maximum(total - shown.sum(axis=0) - dropped, 0.05 * total)
-    floor = np.maximum(tail + dropped, MIN_SLOPE_VARIANCE)
-    return Roughness(tuple(floor), tuple(tuple(c) for c in shown))  # type: ignore[arg-type]
+    return np.maximum(tail + dropped, MIN_SLOPE_VARIANCE)
 
 
-def unresolved(footprint: np.ndarray, view_z: np.ndarray, texel: float) -> np.ndarray:
-    """Eq. 35's lerp parameter log2(C / v_z), clamped to [0, 1], with C the pixel's footprint in units
-    of two texels of the cascade: 0 while its normals are resolved, 1 once a pixel covers 4 texels."""
-    return np.clip(np.log2(footprint / (2.0 * texel * np.maximum(view_z, 1e-3))), 0.0, 1.0)
+def footprint_lod(distance: np.ndarray, view_z: np.ndarray, pixel_angle: float, texel: float,
+                  stretch: float) -> np.ndarray:
+    """The level of detail of a footprint on a tile of this texel size: log2 of distance * pixel_angle /
+    view_z^stretch in texels. The footprint is distance * pixel_angle across the view and that over view_z
+    along it; stretch 1 takes the longer axis (no aliasing: the vertices), 1/2 their geometric mean (the
+    pixels: a compromise between blur along and aliasing across the view, its blur going into the BRDF)."""
+    footprint = distance * pixel_angle / np.maximum(np.abs(view_z), 1e-3) ** stretch
+    return np.log2(np.maximum(footprint / texel, 1e-6))
 
 
 def schlick(cosine: np.ndarray) -> np.ndarray:
@@ -108,7 +116,8 @@ def projected_variance(direction: np.ndarray, tx: np.ndarray, ty: np.ndarray, si
 
 def glint(n: np.ndarray, v: np.ndarray, sun: np.ndarray, sigma2: np.ndarray) -> np.ndarray:
     """Eq. 30 without L_sun Omega_sun: Fresnel times the slope pdf at the half vector (eq. 33), over
-    4 h_z^4 cos(theta_v) (1 + Lambda_v + Lambda_l)."""
+    4 h_z^4 cos(theta_v) (1 + Lambda_v + Lambda_l). Not cut where the mean normal faces away from the sun:
+    the facets the slope pdf stands for still catch it, and the shadowing term fades them out."""
     tx, ty = tangent_frame(n)
     h = normalise(v + sun)
     hz = np.maximum(dot(h, n), 1e-4)
@@ -118,8 +127,7 @@ def glint(n: np.ndarray, v: np.ndarray, sun: np.ndarray, sigma2: np.ndarray) -> 
     zl, zv = np.maximum(dot(sun, n), 0.01), np.maximum(dot(v, n), 0.01)
     shadow = 1.0 + smith_lambda(zl, projected_variance(sun, tx, ty, sigma2)) + smith_lambda(
         zv, projected_variance(v, tx, ty, sigma2))
-    lit = dot(sun, n) > 0.0
-    return np.where(lit, schlick(dot(v, h)) * p / (4.0 * hz**4 * zv * shadow), 0.0)
+    return schlick(dot(v, h)) * p / (4.0 * hz**4 * zv * shadow)
 
 
 def refract_up(v: np.ndarray, n: np.ndarray) -> np.ndarray:
@@ -158,60 +166,63 @@ def downwelling(sun: np.ndarray, sky: np.ndarray) -> np.ndarray:
     return sun_irradiance(sun) * max(float(sun[2]), 0.0) + sky_irradiance(sky)
 
 
+def mean_fresnel(cosine: np.ndarray, sigma: np.ndarray) -> np.ndarray:
+    """Schlick's Fresnel averaged over the slopes of deviation sigma along the view (Bruneton, Neyret and
+    Holzschuch 2010's fit): a rough sea reflects less at grazing angles than a mirror."""
+    grazing = (1.0 - np.clip(cosine, 0.0, 1.0)) ** (5.0 * np.exp(-2.69 * sigma)) / (1.0 + 22.7 * sigma**1.5)
+    return WATER_R0 + (1.0 - WATER_R0) * grazing
+
+
+def sky_lod(sigma: np.ndarray, sky_rows: int) -> np.ndarray:
+    """Level of the sky map whose texels span the reflected rays' spread, 2 sigma radians."""
+    return np.log2(np.maximum(2.0 * sigma * sky_rows / math.pi, 1e-6))
+
+
 @dataclass(frozen=True)
 class Surface:
     """What the fragment stage knows about each pixel of water."""
 
-    slopes: np.ndarray  # (C, ..., 2) each shown cascade's slope from its normal tile
-    fade: np.ndarray  # (C, ...) eq. 35's lerp parameter per cascade
+    slope: np.ndarray  # (..., 2) the resolved slope: every cascade's filtered mean slope, summed
+    variance: np.ndarray  # (..., 2) slope variance the filtering averaged away, summed over cascades
     view: np.ndarray  # (..., 3) unit vector to the eye
     level: np.ndarray  # (...,) displaced height, m
-    foam: np.ndarray  # (...,) foam tile value in [0, 1]
-    foam_pattern: np.ndarray | None = None  # (...,) in [0, 1]: the streak layer's texture
+    foam: np.ndarray  # (...,) filtered whitecap coverage in [0, 1]
 
-    def normal_and_variance(self, rough: Roughness) -> tuple[np.ndarray, np.ndarray]:
-        """The resolved normal and the BRDF's slope variance: each cascade's slopes move from the first
-        to the second as the pixel stops resolving them (Bruneton's geometry-to-BRDF transition)."""
-        kept = 1.0 - self.fade[..., None]
-        slope = np.sum(kept * self.slopes, axis=0) if len(self.slopes) else np.zeros(self.view.shape[:-1] + (2,))
-        sigma2 = np.asarray(rough.floor) + sum(f[..., None] * np.asarray(c) for f, c in zip(self.fade, rough.cascades))
-        sigma2 = np.broadcast_to(sigma2, slope.shape)
-        normal = normalise(np.concatenate([-slope, np.ones(slope.shape[:-1] + (1,))], axis=-1))
-        return normal, sigma2
+    def normal(self) -> np.ndarray:
+        return normalise(np.concatenate([-self.slope, np.ones(self.slope.shape[:-1] + (1,))], axis=-1))
 
 
-def flat_surface(view: np.ndarray, cascades: int) -> Surface:
-    """The sea beyond the grid: no resolved slopes, every cascade in the BRDF."""
+def flat_surface(view: np.ndarray, variance: np.ndarray) -> Surface:
+    """The sea beyond the grid: no resolved slope, all of the tiles' variance in the BRDF."""
     count = view.shape[0]
-    return Surface(np.zeros((cascades, count, 2)), np.ones((cascades, count)), view, np.zeros(count), np.zeros(count))
+    return Surface(np.zeros((count, 2)), np.broadcast_to(variance, (count, 2)), view, np.zeros(count), np.zeros(count))
 
 
-def shade_water(surface: Surface, sun: np.ndarray, sky: np.ndarray, rough: Roughness, optics: Optics,
+def shade_water(surface: Surface, sun: np.ndarray, sky: tuple[np.ndarray, ...], floor: np.ndarray, optics: Optics,
                 depth: float | None) -> np.ndarray:
-    """Radiance (..., 3) of water pixels (step 10 and the foam layers)."""
+    """Radiance (..., 3) of water pixels (step 10), then foam as the fraction of the pixel it covers.
+    sky: the sky map's mip pyramid; floor: the slope variance always in the BRDF."""
     v = surface.view
-    n, sigma2 = surface.normal_and_variance(rough)
+    n = surface.normal()
+    sigma2 = surface.variance + np.asarray(floor)
+    tx, ty = tangent_frame(n)
+    sigma_v = np.sqrt(projected_variance(v, tx, ty, sigma2))
     cos_v = np.clip(dot(v, n), 0.0, 1.0)
-    fresnel = schlick(cos_v)[..., None]
+    fresnel = mean_fresnel(cos_v, sigma_v)[..., None]
     reflected = 2.0 * cos_v[..., None] * n - v
     reflected[..., 2] = np.abs(reflected[..., 2])
-    light = downwelling(sun, sky)
-    water = (fresnel * sample_map(sky, normalise(reflected))
+    light = downwelling(sun, sky[0])
+    water = (fresnel * sample_sky(sky, normalise(reflected), sky_lod(sigma_v, sky[0].shape[0]))
              + (1.0 - fresnel) * sea_radiance(surface.level, refract_up(v, n), light, optics, depth)
              + glint(n, v, sun, sigma2)[..., None] * sun_irradiance(sun))
-    cover = foam_cover(surface.foam, surface.foam_pattern)[..., None]
-    foam = optics.foam_albedo / math.pi * (sun_irradiance(sun) * np.maximum(dot(n, sun), 0.0)[..., None]
+    cover = np.clip(surface.foam, 0.0, 1.0)[..., None]
+    return (1.0 - cover) * water + cover * foam_radiance(n, sun, sky[0], optics)
+
+
+def foam_radiance(n: np.ndarray, sun: np.ndarray, sky: np.ndarray, optics: Optics) -> np.ndarray:
+    """Foam as a white Lambertian surface lit by the sun and the sky."""
+    return optics.foam_albedo / math.pi * (sun_irradiance(sun) * np.maximum(dot(n, sun), 0.0)[..., None]
                                            + sky_irradiance(sky))
-    return (1.0 - cover) * water + cover * foam
-
-
-def foam_cover(foam: np.ndarray, pattern: np.ndarray | None) -> np.ndarray:
-    """Two foam layers: dense whitecaps where foam is fresh, patchy streaks as it decays."""
-    f = np.clip(foam, 0.0, 1.0)
-    p = 0.5 if pattern is None else pattern
-    streaks = np.clip(2.0 * f * p, 0.0, 1.0)
-    caps = np.clip((f - 0.55) / 0.35, 0.0, 1.0)
-    return np.maximum(streaks * 0.8, caps)
 
 
 def tonemap(radiance: np.ndarray, exposure: float) -> np.ndarray:

@@ -9,14 +9,15 @@ from typing import ClassVar
 import numpy as np
 
 from whitecap.render.base import View
-from whitecap.render.lighting import Roughness, Surface, flat_surface, normalise, roughness, shade_water, tonemap, unresolved
-from whitecap.render.pattern import PATTERN_PERIOD, foam_pattern
+from whitecap.render.foam_detail import foam_cover, foam_detail, lattice_offset
+from whitecap.render.lighting import Surface, flat_surface, footprint_lod, normalise, roughness_floor, shade_water, tonemap
 from whitecap.render.projgrid import Grid, grid_points, projected_grid, unproject
 from whitecap.render.raster import rasterize
 from whitecap.render.scene import Scene
-from whitecap.render.sky import sky_map, sky_radiance, sun_disc
+from whitecap.render.sky import sky_levels, sky_radiance, sun_disc
 
 GRID_STEP = 2  # pixels per grid cell, along each axis
+VERTEX_STRETCH, PIXEL_STRETCH = 1.0, 0.5  # footprint_lod's axis choice for the two stages
 
 
 @dataclass(frozen=True)
@@ -40,20 +41,20 @@ class NumpyRenderer:
         camera = replace(view.camera, aspect=view.width / view.height)
         grid = projected_grid(camera, scene.bounds())
         sun = view.sun.direction
-        sky = sky_map(sun)
+        sky = sky_levels(sun)
         slopes = scene.slope_variance()
-        rough = roughness(slopes, np.zeros(2), scene.wind_speed, scene.wind_direction)
+        floor = roughness_floor(slopes, np.zeros(2), scene.wind_speed, scene.wind_direction)
         directions = pixel_directions(grid, camera.eye, view.width, view.height)
-        radiance = background(directions, sun, sky, rough, view, scene.depth, len(scene.cascades))
+        radiance = background(directions, sun, sky, floor, slopes.sum(axis=0), view, scene.depth)
         water = np.zeros((view.height, view.width), bool)
         world = np.full((view.height, view.width, 2), np.nan)
         if grid.corners is not None:
-            water, base, displaced = surface_pixels(scene, grid, camera, view.width, view.height)
+            pixel_angle = 2.0 * np.tan(np.radians(camera.fov) / 2.0) / view.height
+            water, base, displaced = surface_pixels(scene, grid, camera, view.width, view.height, pixel_angle)
             offset = np.array(camera.offset)
             world[water] = base[:, :2] + offset
-            pixel_angle = 2.0 * np.tan(np.radians(camera.fov) / 2.0) / view.height
             surface = fragment_surface(scene, base, displaced, camera.eye, offset, pixel_angle)
-            radiance[water] = shade_water(surface, sun, sky, rough, view.optics, scene.depth)
+            radiance[water] = shade_water(surface, sun, sky, floor, view.optics, scene.depth)
         return Layers(tonemap(radiance, view.optics.exposure), radiance, water, world, directions)
 
 
@@ -64,13 +65,14 @@ def pixel_directions(grid: Grid, eye: np.ndarray, width: int, height: int) -> np
     return normalise(unproject(np.linalg.inv(grid.view_projection), ndc) - eye)
 
 
-def background(directions: np.ndarray, sun: np.ndarray, sky: np.ndarray, rough: Roughness, view: View,
-               depth: float | None, cascades: int) -> np.ndarray:
+def background(directions: np.ndarray, sun: np.ndarray, sky: tuple[np.ndarray, ...], floor: np.ndarray,
+               variance: np.ndarray, view: View, depth: float | None) -> np.ndarray:
+    """The sky, and the sea past the grid: every cascade's variance in the BRDF, as their coarsest levels give."""
     up = directions[..., 2] >= 0.0
     radiance = np.empty(directions.shape)
     radiance[up] = sky_radiance(directions[up], sun) + sun_disc(directions[up], sun)
     down = ~up
-    radiance[down] = shade_water(flat_surface(-directions[down], cascades), sun, sky, rough, view.optics, depth)
+    radiance[down] = shade_water(flat_surface(-directions[down], variance), sun, sky, floor, view.optics, depth)
     return radiance
 
 
@@ -91,6 +93,19 @@ def displace(scene: Scene, base: np.ndarray, offset: np.ndarray) -> np.ndarray:
     return moved
 
 
+def displace_filtered(scene: Scene, base: np.ndarray, offset: np.ndarray, eye: np.ndarray, cell_angle: float
+                      ) -> np.ndarray:
+    """Each vertex moved by the displacement filtered to its grid cell, so far waves do not alias."""
+    to_eye = eye - base
+    distance = np.linalg.norm(to_eye, axis=1)
+    view_z = to_eye[:, 2] / np.maximum(distance, 1e-9)
+    moved = base.copy()
+    for cascade in scene.cascades:
+        lod = footprint_lod(distance, view_z, cell_angle, cascade.texel, VERTEX_STRETCH)
+        moved += cascade.sample_lod("displacement", base[:, 0] + offset[0], base[:, 1] + offset[1], lod)
+    return moved
+
+
 def waterline_clamp(scene: Scene, displaced: np.ndarray, base: np.ndarray, grid: Grid, eye: np.ndarray,
                     offset: np.ndarray) -> np.ndarray:
     """The paper's r_safe: near the eye, keep the surface r_safe below it (eye above the water under it)
@@ -104,13 +119,14 @@ def waterline_clamp(scene: Scene, displaced: np.ndarray, base: np.ndarray, grid:
     return out
 
 
-def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int
+def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int, pixel_angle: float
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Vertex stage and raster: the water mask and, at each water pixel, base and displaced positions."""
     u, v, triangles = grid_coordinates(width, height)
     offset = np.array(camera.offset)
     base = grid_points(grid.corners, u, v)
-    displaced = waterline_clamp(scene, displace(scene, base, offset), base, grid, camera.eye, offset)
+    moved = displace_filtered(scene, base, offset, camera.eye, GRID_STEP * pixel_angle)
+    displaced = waterline_clamp(scene, moved, base, grid, camera.eye, offset)
     clip = np.concatenate([displaced, np.ones((len(displaced), 1))], axis=1) @ grid.view_projection.T
     w = clip[:, 3]
     safe_w = np.where(w > 0.0, w, 1.0)
@@ -123,18 +139,19 @@ def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int
 
 def fragment_surface(scene: Scene, base: np.ndarray, displaced: np.ndarray, eye: np.ndarray,
                      offset: np.ndarray, pixel_angle: float) -> Surface:
-    """Per-cascade slopes and eq. 35 fades, and foam, from the tiles at the undisplaced positions."""
+    """Slope moments and foam coverage of every cascade, read at each pixel's undisplaced position and
+    footprint, and the foam's streaks below the tile's texel."""
     x, y = base[:, 0] + offset[0], base[:, 1] + offset[1]
     to_eye = eye - displaced
     distance = np.linalg.norm(to_eye, axis=1)
     view = to_eye / distance[:, None]
-    slopes, fades = [], []
-    foam = np.zeros(len(base))
+    slope, variance, foam = np.zeros((len(base), 2)), np.zeros((len(base), 2)), np.zeros(len(base))
     for cascade in scene.cascades:
-        n = cascade.sample("normal", x, y)
-        slopes.append(-n[:, :2] / np.maximum(n[:, 2:], 1e-3))
-        fades.append(unresolved(distance * pixel_angle, view[:, 2], cascade.patch / cascade.normal.shape[0]))
-        foam += cascade.sample("foam", x, y)
-    reduced = np.mod(offset, PATTERN_PERIOD)
-    pattern = foam_pattern(np.mod(base[:, 0] + reduced[0], PATTERN_PERIOD), np.mod(base[:, 1] + reduced[1], PATTERN_PERIOD))
-    return Surface(np.array(slopes), np.array(fades), view, displaced[:, 2], np.clip(foam, 0.0, 1.0), pattern)
+        lod = footprint_lod(distance, view[:, 2], pixel_angle, cascade.texel, PIXEL_STRETCH)
+        moments = cascade.sample_lod("moments", x, y, lod)
+        slope += moments[:, :2]
+        variance += np.maximum(moments[:, 2:] - moments[:, :2] ** 2, 0.0)
+        foam += cascade.sample_lod("foam", x, y, lod)
+    detail = foam_detail(base[:, :2], lattice_offset(offset, scene.wind_direction), scene.wind_direction)
+    footprint = distance * pixel_angle / np.sqrt(np.maximum(np.abs(view[:, 2]), 1e-3))
+    return Surface(slope, variance, view, displaced[:, 2], foam_cover(foam, detail, footprint))

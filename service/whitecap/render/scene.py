@@ -3,11 +3,13 @@ Built in-process from an Ocean, or from a running service's tiles."""
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from whitecap.ocean import Ocean, bilinear
-from whitecap.render.lighting import tile_slope_variance
+from whitecap.render.lighting import slope_moments, tile_slope_variance
+from whitecap.render.mips import pyramid, sample_tile
 from whitecap.render.projgrid import Bounds
 from whitecap.sea.constants import GRAVITY
 
@@ -20,10 +22,23 @@ class CascadeTiles:
     patch: float  # m
     displacement: np.ndarray  # (N, N, 3) dx, dy, h
     normal: np.ndarray  # (N, N, 3) unit, z up
-    foam: np.ndarray  # (N, N) in [0, 1]
+    foam: np.ndarray  # (N, N) whitecap coverage in [0, 1]
 
     def sample(self, name: str, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         return bilinear(getattr(self, name), self.patch, x, y)
+
+    @property
+    def texel(self) -> float:
+        return self.patch / self.normal.shape[0]
+
+    @cached_property
+    def levels(self) -> dict[str, tuple[np.ndarray, ...]]:
+        """Mip pyramids of what renderers filter: displacement, slope moments, foam."""
+        return {"displacement": pyramid(self.displacement), "moments": pyramid(slope_moments(self.normal)),
+                "foam": pyramid(self.foam)}
+
+    def sample_lod(self, name: str, x: np.ndarray, y: np.ndarray, lod: np.ndarray) -> np.ndarray:
+        return sample_tile(self.levels[name], self.patch, x, y, lod)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from whitecap.render.mips import blend_levels, pyramid
+
 RAYLEIGH_DEPTH = np.array([0.0464, 0.108, 0.265])  # zenith optical depth of air, per (R, G, B)
 MIE_DEPTH = 0.012  # zenith optical depth of haze
 MIE_G = 0.76  # Henyey-Greenstein asymmetry of haze
@@ -80,6 +82,18 @@ def sample_map(sky: np.ndarray, direction: np.ndarray) -> np.ndarray:
     top = sky[ra, ca] * (1 - fc) + sky[ra, cb] * fc
     bottom = sky[rb, ca] * (1 - fc) + sky[rb, cb] * fc
     return top * (1 - fr) + bottom * fr
+
+
+def sky_levels(sun: np.ndarray, size: tuple[int, int] = SKY_MAP_SIZE) -> tuple[np.ndarray, ...]:
+    """The map and its mip pyramid: reflections read it blurred by the slopes the pixel does not resolve."""
+    return pyramid(sky_map(sun, size))
+
+
+def sample_sky(levels: tuple[np.ndarray, ...], direction: np.ndarray, lod: np.ndarray) -> np.ndarray:
+    """Trilinear read of the pyramid along directions (..., 3) at levels of detail (...)."""
+    flat = direction.reshape(-1, 3)
+    out = blend_levels(lambda level, at: sample_map(levels[level], flat[at]), np.ravel(lod), len(levels), (len(flat), 3))
+    return out.reshape(direction.shape)
 
 
 def sun_disc(direction: np.ndarray, sun: np.ndarray) -> np.ndarray:

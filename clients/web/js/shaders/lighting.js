@@ -1,5 +1,7 @@
-// GLSL twin of service/whitecap/render/lighting.py, sky.py and pattern.py: the paper's water lighting
-// I = F L_sky + (1 - F) L_sea + I_sun with foam layers blended over it, and the procedural sky.
+// GLSL twin of service/whitecap/render/lighting.py and sky.py: the paper's water lighting
+// I = (1 - W) (F L_sky + (1 - F) L_sea + I_sun) + W L_foam, W the pixel's whitecap coverage, and the sky.
+import { FOAM_CELL, FOAM_LATTICE } from '../optics.js';
+
 export const LIGHTING = `
 const float PI = 3.14159265358979;
 const float WATER_R0 = 0.02;
@@ -10,9 +12,8 @@ const float MIE_G = 0.76;
 const float SUN_IRRADIANCE = 20.0;
 const float SUN_SOLID_ANGLE = 6.8e-5;
 const float HORIZON_AIRMASS = 0.04;
-const float PATTERN_PERIOD = 128.0;
 
-uniform sampler2D uSky;          // latitude-longitude map, row 0 = zenith
+uniform sampler2D uSky;          // latitude-longitude map, row 0 = zenith, with its mip levels
 uniform vec3 uSun;               // unit vector to the sun
 uniform vec3 uSunIrradiance;     // L_sun Omega_sun at sea level
 uniform vec3 uSkyIrradiance;     // on a level surface
@@ -40,13 +41,24 @@ vec3 sunDisc(vec3 d) {
   return dot(d, uSun) > cos(radians(0.27)) ? uSunIrradiance / SUN_SOLID_ANGLE : vec3(0.0);
 }
 
-vec3 skyMap(vec3 d) {
+vec3 skyMap(vec3 d, float lod) {
   float polar = acos(clamp(d.z, -1.0, 1.0)) / PI;
   float azimuth = fract(atan(d.y, d.x) / (2.0 * PI));
-  return texture(uSky, vec2(azimuth, polar)).rgb;
+  return textureLod(uSky, vec2(azimuth, polar), lod).rgb;
+}
+
+// Level of the sky map whose texels span the reflected rays' spread, 2 sigma radians.
+float skyLod(float sigma) {
+  return log2(max(2.0 * sigma * float(textureSize(uSky, 0).y) / PI, 1e-6));
 }
 
 float schlick(float c) { return WATER_R0 + (1.0 - WATER_R0) * pow(1.0 - clamp(c, 0.0, 1.0), 5.0); }
+
+// Schlick's Fresnel averaged over slopes of deviation sigma along the view (Bruneton et al. 2010's fit).
+float meanFresnel(float c, float sigma) {
+  float grazing = pow(1.0 - clamp(c, 0.0, 1.0), 5.0 * exp(-2.69 * sigma)) / (1.0 + 22.7 * pow(sigma, 1.5));
+  return WATER_R0 + (1.0 - WATER_R0) * grazing;
+}
 
 float erfcApprox(float x) { return 2.0 * exp(-x * x) / (2.319 * x + sqrt(4.0 + 1.52 * x * x)); }
 
@@ -62,11 +74,15 @@ float projectedVariance(vec3 d, vec3 tx, vec3 ty, vec2 sigma2) {
   return sigma2.x * cos2 + sigma2.y * (1.0 - cos2);
 }
 
-// Eq. 30 without L_sun Omega_sun (Bruneton's Gaussian-slope BRDF).
+void tangentFrame(vec3 n, out vec3 tx, out vec3 ty) {
+  ty = normalize(cross(n, vec3(1.0, 0.0, 0.0)));
+  tx = cross(ty, n);
+}
+
+// Eq. 30 without L_sun Omega_sun (Bruneton's Gaussian-slope BRDF), not cut where n faces away from the sun.
 float glint(vec3 n, vec3 v, vec3 l, vec2 sigma2) {
-  if (dot(l, n) <= 0.0) return 0.0;
-  vec3 ty = normalize(cross(n, vec3(1.0, 0.0, 0.0)));
-  vec3 tx = cross(ty, n);
+  vec3 tx, ty;
+  tangentFrame(n, tx, ty);
   vec3 h = normalize(v + l);
   float hz = max(dot(h, n), 1e-4);
   float zx = dot(h, tx) / hz;
@@ -99,26 +115,35 @@ vec3 seaRadiance(float level, float d, vec3 down) {
   return uScatterAlbedo * down * exp(-uExtinction * below) * spread / (1.0 + d) + bottom;
 }
 
-float foamCover(float foam, float pattern) {
-  float f = clamp(foam, 0.0, 1.0);
-  float streaks = clamp(2.0 * f * pattern, 0.0, 1.0);
-  float caps = clamp((f - 0.55) / 0.35, 0.0, 1.0);
-  return max(streaks * 0.8, caps);
+vec3 foamRadiance(vec3 n) {
+  return uFoamAlbedo / PI * (uSunIrradiance * max(dot(n, uSun), 0.0) + uSkyIrradiance);
 }
 
-vec3 shadeWater(vec3 n, vec2 sigma2, vec3 v, float level, float foam, float pattern) {
+// sigma2: every slope variance in the BRDF; foam: the pixel's whitecap coverage in [0, 1].
+vec3 shadeWater(vec3 n, vec2 sigma2, vec3 v, float level, float foam) {
+  vec3 tx, ty;
+  tangentFrame(n, tx, ty);
+  float sigmaV = sqrt(projectedVariance(v, tx, ty, sigma2));
   float cosV = clamp(dot(v, n), 0.0, 1.0);
-  float fresnel = schlick(cosV);
+  float fresnel = meanFresnel(cosV, sigmaV);
   vec3 reflected = 2.0 * cosV * n - v;
   reflected.z = abs(reflected.z);
   vec3 down = uSunIrradiance * max(uSun.z, 0.0) + uSkyIrradiance;
-  vec3 water = fresnel * skyMap(normalize(reflected))
+  vec3 water = fresnel * skyMap(normalize(reflected), skyLod(sigmaV))
              + (1.0 - fresnel) * seaRadiance(level, refractUp(v, n), down)
              + glint(n, v, uSun, sigma2) * uSunIrradiance;
-  float cover = foamCover(foam, pattern);
-  vec3 foamLight = uFoamAlbedo / PI * (uSunIrradiance * max(dot(n, uSun), 0.0) + uSkyIrradiance);
-  return mix(water, foamLight, cover);
+  return mix(water, foamRadiance(n), clamp(foam, 0.0, 1.0));
 }
+
+// Foam below the foam tile's texel (service/whitecap/render/foam_detail.py): value noise on a lattice
+// stretched along the wind, made uniform by its quantiles; white where it is below the coverage.
+const vec2 FOAM_CELL = vec2(${FOAM_CELL[0].toFixed(6)}, ${FOAM_CELL[1].toFixed(6)});
+const float FOAM_LATTICE = ${FOAM_LATTICE.toFixed(1)};
+const float FOAM_SOFTNESS = 0.12;
+const int NOISE_TABLE = 14;
+const float NOISE_LEVELS[NOISE_TABLE] = float[](0.0, 0.002, 0.005, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5);
+const float NOISE_QUANTILES[NOISE_TABLE] = float[](0.0, 0.0298, 0.047, 0.066, 0.0933, 0.1234, 0.1474, 0.1805, 0.2085,
+                                                   0.2569, 0.2985, 0.3716, 0.4372, 0.5);
 
 uint latticeHash(uint i, uint j) {
   uint h = (i * 0x8DA6B343u) ^ (j * 0xD8163841u);
@@ -128,21 +153,50 @@ uint latticeHash(uint i, uint j) {
   return h;
 }
 
-float valueNoise(vec2 p, float cell) {
-  float cells = floor(PATTERN_PERIOD / cell + 0.5);
-  vec2 q = p / cell;
+float valueNoise(vec2 q) {
   vec2 i = floor(q);
   vec2 f = q - i;
   f = f * f * (3.0 - 2.0 * f);
-  uvec2 a = uvec2(mod(i, cells));
-  uvec2 b = uvec2(mod(i + 1.0, cells));
+  uvec2 a = uvec2(mod(i, FOAM_LATTICE));
+  uvec2 b = uvec2(mod(i + 1.0, FOAM_LATTICE));
   float scale = 1.0 / 4294967296.0;
   float top = mix(float(latticeHash(a.x, a.y)), float(latticeHash(b.x, a.y)), f.x) * scale;
   float bottom = mix(float(latticeHash(a.x, b.y)), float(latticeHash(b.x, b.y)), f.x) * scale;
   return mix(top, bottom, f.y);
 }
 
-float foamPattern(vec2 p) { return 0.65 * valueNoise(p, 2.0) + 0.35 * valueNoise(p, 0.5); }
+float uniformNoise(float p) {
+  float q = min(p, 1.0 - p);
+  float level = 0.5;
+  for (int k = 1; k < NOISE_TABLE; k++) {
+    if (q <= NOISE_QUANTILES[k]) {
+      float t = (q - NOISE_QUANTILES[k - 1]) / (NOISE_QUANTILES[k] - NOISE_QUANTILES[k - 1]);
+      level = mix(NOISE_LEVELS[k - 1], NOISE_LEVELS[k], t);
+      break;
+    }
+  }
+  return p <= 0.5 ? level : 1.0 - level;
+}
+
+// axes: columns along and across the wind; reduced: the origin in lattice cells, modulo the lattice.
+float foamDetail(vec2 base, mat2 axes, vec2 reduced) {
+  vec2 cells = vec2(dot(axes[0], base), dot(axes[1], base)) / FOAM_CELL + reduced;
+  return uniformNoise(valueNoise(cells));
+}
+
+float streakEdge(float w) {
+  float s = FOAM_SOFTNESS;
+  if (w < 0.5 * s) return sqrt(2.0 * s * w);
+  if (w > 1.0 - 0.5 * s) return 1.0 + s - sqrt(2.0 * s * (1.0 - w));
+  return w + 0.5 * s;
+}
+
+float foamCover(float coverage, float detail, float footprint) {
+  float w = clamp(coverage, 0.0, 1.0);
+  float sharp = clamp((streakEdge(w) - detail) / FOAM_SOFTNESS, 0.0, 1.0);
+  float filtered = clamp(2.0 * footprint / FOAM_CELL.y - 1.0, 0.0, 1.0);
+  return sharp + filtered * (w - sharp);
+}
 
 vec3 tonemap(vec3 radiance) {
   vec3 x = uExposure * max(radiance, 0.0);

@@ -11,8 +11,15 @@ uniform float uLayer[MAX_CASCADES];  // texture layer of each drawn cascade
 uniform float uPatch[MAX_CASCADES];  // m
 uniform vec2 uOffset[MAX_CASCADES];  // world position of the render-space origin, modulo the patch
 uniform float uTexels;               // samples per side N
+const float VERTEX_STRETCH = 1.0;    // footprintLod's axis choice: the longer axis for the vertices,
+const float PIXEL_STRETCH = 0.5;     // the geometric mean of the two for the pixels (numpy_renderer.py)
 vec3 tileCoordinate(vec2 base, int c) {
   return vec3((base + uOffset[c]) / uPatch[c] + 0.5 / uTexels, uLayer[c]);
+}
+// log2 of distance * angle / |view_z|^stretch in texels (lighting.py's footprint_lod).
+float footprintLod(float distance, float viewZ, float angle, float texel, float stretch) {
+  float footprint = distance * angle / pow(max(abs(viewZ), 1e-3), stretch);
+  return log2(max(footprint / texel, 1e-6));
 }
 `;
 
@@ -27,6 +34,7 @@ uniform sampler2DArray uDisplacement;
 uniform float uEyeZ;
 uniform float uUnderEye;             // water height under the eye
 uniform float uRSafe;
+uniform float uCellAngle;            // angle one grid cell spans, radians
 out vec2 vBase;
 out vec3 vPosition;
 
@@ -34,9 +42,13 @@ void main() {
   vec4 h = mix(mix(uCorners[0], uCorners[1], aGrid.x), mix(uCorners[2], uCorners[3], aGrid.x), aGrid.y);
   vec3 base = h.xyz / h.w;
   vec3 p = base;
+  vec3 toEye = vec3(0.0, 0.0, uEyeZ) - base;
+  float distance = length(toEye);
+  // each cascade's displacement filtered to the grid cell, so far waves do not alias
   for (int c = 0; c < MAX_CASCADES; c++) {
     if (c >= uCascadeCount) break;
-    p += texture(uDisplacement, tileCoordinate(base.xy, c)).xyz;
+    float lod = footprintLod(distance, toEye.z / max(distance, 1e-9), uCellAngle, uPatch[c] / uTexels, VERTEX_STRETCH);
+    p += textureLod(uDisplacement, tileCoordinate(base.xy, c), lod).xyz;
   }
   float clamped = uEyeZ >= uUnderEye ? min(p.z, uEyeZ - uRSafe) : max(p.z, uEyeZ + uRSafe);
   float near = clamp(1.0 - (length(base.xy) - 2.0 * uRSafe) / (6.0 * uRSafe), 0.0, 1.0);
@@ -55,15 +67,17 @@ ${CASCADES}
 ${LIGHTING}
 in vec2 vBase;
 in vec3 vPosition;
-uniform sampler2DArray uNormal;
-uniform sampler2DArray uFoam;
+uniform sampler2DArray uMoments;     // slope x, y and their squares, with mip levels
+uniform sampler2DArray uFoam;        // whitecap coverage, with mip levels
 uniform vec3 uEye;
 uniform float uPixelAngle;
 uniform vec2 uRoughFloor;
-uniform vec2 uCascadeVariance[MAX_CASCADES];
-uniform vec2 uPatternOffset;         // world offset modulo the foam pattern's period
+uniform mat2 uWindAxes;              // columns: unit vectors along and across the wind
+uniform vec2 uLatticeOffset;         // the origin in foam lattice cells, modulo the lattice
 out vec4 outColour;
 
+// Each cascade's slope moments at the pixel's footprint: the mean slope shades the normal, the variance
+// E[s^2] - E[s]^2 the level averaged away goes into the BRDF.
 void main() {
   vec3 toEye = uEye - vPosition;
   float distance = length(toEye);
@@ -74,16 +88,16 @@ void main() {
   for (int c = 0; c < MAX_CASCADES; c++) {
     if (c >= uCascadeCount) break;
     vec3 at = tileCoordinate(vBase, c);
-    vec3 n = texture(uNormal, at).xyz;
-    float texel = uPatch[c] / uTexels;
-    float fade = clamp(log2(distance * uPixelAngle / (2.0 * texel * max(v.z, 1e-3))), 0.0, 1.0);
-    slope += (1.0 - fade) * (-n.xy / max(n.z, 1e-3));
-    sigma2 += fade * uCascadeVariance[c];
-    foam += texture(uFoam, at).r;
+    float lod = footprintLod(distance, v.z, uPixelAngle, uPatch[c] / uTexels, PIXEL_STRETCH);
+    vec4 m = textureLod(uMoments, at, lod);
+    slope += m.xy;
+    sigma2 += max(m.zw - m.xy * m.xy, 0.0);
+    foam += textureLod(uFoam, at, lod).r;
   }
   vec3 n = normalize(vec3(-slope, 1.0));
-  float pattern = foamPattern(mod(vBase + uPatternOffset, PATTERN_PERIOD));
-  vec3 radiance = shadeWater(n, sigma2, v, vPosition.z, clamp(foam, 0.0, 1.0), pattern);
+  float footprint = distance * uPixelAngle / sqrt(max(abs(v.z), 1e-3));
+  float cover = foamCover(foam, foamDetail(vBase, uWindAxes, uLatticeOffset), footprint);
+  vec3 radiance = shadeWater(n, sigma2, v, vPosition.z, cover);
   outColour = vec4(tonemap(radiance), 1.0);
 }
 `;
@@ -113,7 +127,7 @@ out vec4 outColour;
 void main() {
   vec3 d = normalize(uForward + vNdc.x * uRight + vNdc.y * uUp);
   vec3 radiance = d.z >= 0.0 ? skyRadiance(d) + sunDisc(d)
-                             : shadeWater(vec3(0.0, 0.0, 1.0), uFlatVariance, -d, 0.0, 0.0, 0.0);
+                             : shadeWater(vec3(0.0, 0.0, 1.0), uFlatVariance, -d, 0.0, 0.0);
   outColour = vec4(tonemap(radiance), 1.0);
 }
 `;

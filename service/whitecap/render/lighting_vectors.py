@@ -1,0 +1,78 @@
+"""Shared test vectors of the water lighting: per sun and sea floor, pixels (slope, unresolved slope
+variance, view, level, foam) in and radiance out, written by this module and checked by both
+tests/render/test_render_lighting.py and the GLSL twin in headless Chromium (tests/render/lighting_parity.html).
+Regenerate: python -m whitecap.render.lighting_vectors tests/render/lighting_vectors.json"""
+
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from whitecap.render.foam_detail import foam_cover, foam_detail, lattice_offset
+from whitecap.render.lighting import Optics, Surface, shade_water, tonemap
+from whitecap.render.sky import Sun, sky_levels
+
+SUNS = ((25.0, 0.0), (4.0, 130.0), (70.0, 250.0), (-3.0, 40.0))  # (elevation, azimuth), degrees
+DEPTHS = (None, 6.0)
+PIXELS = 48  # per sun and depth
+SEED = 20261215
+
+
+def pixels(rng: np.random.Generator) -> Surface:
+    """Views from grazing to steep, slopes up to 0.6, variances from glassy to a gale's, some foam."""
+    elevation = np.radians(np.concatenate([rng.uniform(0.2, 3.0, PIXELS // 2), rng.uniform(3.0, 85.0, PIXELS // 2)]))
+    azimuth = rng.uniform(0.0, 2.0 * math.pi, PIXELS)
+    view = np.stack([np.cos(elevation) * np.cos(azimuth), np.cos(elevation) * np.sin(azimuth), np.sin(elevation)], axis=-1)
+    slope = rng.normal(0.0, 0.2, (PIXELS, 2)).clip(-0.6, 0.6)
+    variance = np.exp(rng.uniform(np.log(1e-4), np.log(0.05), (PIXELS, 2)))
+    level = rng.uniform(-3.0, 3.0, PIXELS)
+    foam = np.where(rng.uniform(size=PIXELS) < 0.3, rng.uniform(size=PIXELS), 0.0)
+    return Surface(slope, variance, view, level, foam)
+
+
+def vectors() -> list[dict]:
+    rng = np.random.default_rng(SEED)
+    optics = Optics()
+    cases = []
+    for elevation, azimuth in SUNS:
+        sun = Sun(elevation, azimuth)
+        sky = sky_levels(sun.direction)
+        for depth in DEPTHS:
+            surface = pixels(rng)
+            radiance = shade_water(surface, sun.direction, sky, np.zeros(2), optics, depth)
+            cases.append({
+                "sun": [elevation, azimuth], "depth": depth,
+                "slope": surface.slope.tolist(), "variance": surface.variance.tolist(), "view": surface.view.tolist(),
+                "level": surface.level.tolist(), "foam": surface.foam.tolist(),
+                "radiance": radiance.tolist(), "display": tonemap(radiance, optics.exposure).tolist(),
+            })
+    return cases
+
+
+FOAM_CASES = (((0.0, 0.0), 0.0), ((1.0e6, -4.0e5), 37.0), ((-2.5e4, 7.7e3), 250.0))  # (world offset, wind direction)
+
+
+def foam_vectors() -> list[dict]:
+    """The foam streaks at render-space points: detail noise and the cover it gives a coverage and footprint."""
+    rng = np.random.default_rng(SEED + 1)
+    cases = []
+    for offset, wind in FOAM_CASES:
+        base = rng.uniform(-60.0, 60.0, (PIXELS, 2))
+        coverage = np.concatenate([rng.uniform(0.0, 0.1, PIXELS // 2), rng.uniform(0.0, 1.0, PIXELS // 2)])
+        footprint = np.exp(rng.uniform(np.log(0.01), np.log(2.0), PIXELS))
+        detail = foam_detail(base, lattice_offset(np.array(offset), wind), wind)
+        cases.append({"offset": list(offset), "wind_direction": wind, "base": base.tolist(), "coverage": coverage.tolist(),
+                      "footprint": footprint.tolist(), "detail": detail.tolist(),
+                      "cover": foam_cover(coverage, detail, footprint).tolist()})
+    return cases
+
+
+def main(argv: list[str]) -> int:
+    Path(argv[0]).write_text(json.dumps({"cases": vectors(), "foam": foam_vectors()}) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
