@@ -14,6 +14,7 @@ from pydantic import ValidationError
 from whitecap.config import ConfigError, add_config_options, config_from_args, describe_validation_error
 from whitecap.runtime import choose_device
 from whitecap.server.options import Limits, ServiceOptions
+from whitecap.server.wallclock import add_clock_options, check_clock, clock_options_from_args
 from whitecap.settings import parse_outputs
 
 if TYPE_CHECKING:
@@ -45,6 +46,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                             "'*': any)")
     group.add_argument("--viewer", type=Path, help="folder served at /viewer (default clients/web)")
     group.add_argument("--log-level", default="info", choices=("critical", "error", "warning", "info", "debug"))
+    add_clock_options(parser)
     limits = parser.add_argument_group("limits")
     for name, info in Limits.model_fields.items():
         limits.add_argument("--" + name.replace("_", "-"), dest=LIMIT_PREFIX + name, type=info.annotation,
@@ -63,7 +65,7 @@ def options_from_args(args: argparse.Namespace) -> ServiceOptions:
             host=args.host, port=args.port, token=_token(args), device=args.device, backend=args.backend,
             fps=args.fps, shm=args.shm, shm_slots=args.shm_slots, shm_channels=channels,
             cors_origins=tuple(args.cors_origin), allowed_hosts=tuple(args.allow_host), viewer=args.viewer,
-            limits=Limits(**limits),
+            limits=Limits(**limits), clock=clock_options_from_args(args), follow=args.follow,
         )
     except ValidationError as error:  # one line naming the flag's field, as config errors do
         raise ConfigError(describe_validation_error(error)) from None
@@ -115,10 +117,12 @@ def run(args: argparse.Namespace) -> int:
     import uvicorn
 
     from whitecap.server.app import create_app
+    from whitecap.server.follower import follower_config
     from whitecap.server.protocol import ServiceProtocol
 
-    config = config_from_args(args)
     options = options_from_args(args)
+    check_clock(options.clock, options.limits.max_clock_rate)
+    config = follower_config(args, options.follow) if options.follow else config_from_args(args)
     if config.ocean.size > options.limits.max_size:
         raise ConfigError(f"ocean.size: {config.ocean.size} is above the service's --max-size "
                           f"{options.limits.max_size}; raise --max-size or lower --size")

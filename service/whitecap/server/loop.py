@@ -190,7 +190,7 @@ class LiveLoop:
         self._last_start = now = time.monotonic()
         tick = 1.0 / self.tick_rate
         due = [s for s in self.subscribers.values() if s.due(now, tick)]
-        index, clock_version, t = self._next_index, self.clock.version, self.clock.now()
+        clock_version, (index, t) = self.clock.version, self.clock.tick(self._next_index)
         self._next_index += 1
         frame, messages = await self.sim.call(self._compute, t, demand, index, {s.view for s in due})
         self.latest, self._latest_clock, self._latest_wall = frame, clock_version, time.monotonic()

@@ -5,6 +5,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from whitecap.server.wallclock import ClockOptions
 from whitecap.settings import OUTPUTS, Output
 
 
@@ -41,6 +42,8 @@ class ServiceOptions(BaseModel):
     allowed_hosts: tuple[str, ...] = ()  # Host names served besides addresses and localhost; "*": any
     viewer: Path | None = None
     limits: Limits = Limits()
+    clock: ClockOptions = ClockOptions()
+    follow: str | None = Field(None, pattern=r"^https?://", description="the leader's URL, when following one")
 
     @field_validator("shm_channels")
     @classmethod

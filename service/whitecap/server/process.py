@@ -40,10 +40,12 @@ class ServiceProcess:
         return self.log.read_text(errors="replace") if self.log.exists() else ""
 
     @classmethod
-    def launch(cls, folder: Path, *args: str, ready_seconds: float = READY_SECONDS) -> "ServiceProcess":
-        """Start `whitecap serve ARGS` on a free port, logging to folder/serve.log, and wait until ready."""
+    def launch(cls, folder: Path, *args: str, ready_seconds: float = READY_SECONDS,
+               port: int | None = None) -> "ServiceProcess":
+        """Start `whitecap serve ARGS` on a free port (or the one given), logging to folder/serve.log, and
+        wait until ready."""
         folder.mkdir(parents=True, exist_ok=True)
-        port = free_port()
+        port = free_port() if port is None else port
         log = folder / "serve.log"
         command = [sys.executable, "-m", "whitecap.cli", "serve", "--host", HOST, "--port", str(port),
                    "--log-level", "warning", *args]

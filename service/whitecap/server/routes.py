@@ -13,6 +13,7 @@ from whitecap.opencl import CHANNELS
 from whitecap.sea import SeaState
 from whitecap.server import query, tiles
 from whitecap.server.errors import with_prefix
+from whitecap.server.follower import leader_only
 from whitecap.server.inputs import StrictRate, StrictSimTime
 from whitecap.server.service import Service
 from whitecap.server.simulation import SimFrame
@@ -40,7 +41,7 @@ def errors(*statuses: int) -> dict[int | str, dict[str, Any]]:
     return {status: {"model": ErrorBody} for status in statuses}
 
 
-CHANGE = errors(400, 401, 413)  # every PUT: its Host, its token (--token), its body's size
+CHANGE = errors(400, 401, 409, 413)  # every PUT: its Host, its token (--token), a follower's, its body's size
 FRAME = errors(400, 429, 503)  # a computation: waiting for a slot, waiting for the live loop
 
 
@@ -73,7 +74,7 @@ async def get_sea(service: ServiceDep) -> dict:
     return service.sea_state()
 
 
-@router.put("/sea", responses=CHANGE)
+@router.put("/sea", responses=CHANGE, dependencies=[Depends(leader_only)])
 async def put_sea(service: ServiceDep, sea: SeaState) -> dict:
     try:
         await service.replace_sea(sea)
@@ -87,13 +88,13 @@ async def get_clock(service: ServiceDep) -> dict:
     return service.clock_state()
 
 
-@router.put("/clock", responses=CHANGE)
+@router.put("/clock", responses=CHANGE, dependencies=[Depends(leader_only)])
 async def put_clock(service: ServiceDep, update: ClockUpdate) -> dict:
     if update.rate is not None and update.rate > service.limits.max_clock_rate:
         raise WhitecapError("body.rate", f"must be in [0, {service.limits.max_clock_rate}] "
                                          f"(--max-clock-rate), got {update.rate}")
     service.clock.update(update.t, update.paused, update.rate)
-    service.live().wake()
+    service.announce_clock()
     return service.clock_state()
 
 

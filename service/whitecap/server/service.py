@@ -11,18 +11,21 @@ from whitecap.opencl import CHANNELS
 from whitecap.runtime import list_devices
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
+from whitecap.server.follower import FollowedClock, Follower
 from whitecap.errors import WhitecapError
 from whitecap.server.loop import LiveLoop
 from whitecap.server.options import ServiceOptions
 from whitecap.server.ring import RingGeometry, ShmRing
 from whitecap.server.simulation import Demand, SimFrame, Simulation
+from whitecap.server.wallclock import make_clock
 
 
 class Service:
     def __init__(self, config: OceanConfig, options: ServiceOptions) -> None:
         self.options, self.limits = options, options.limits
         self.sim = Simulation(config, options.backend, options.device)
-        self.clock = SimClock()
+        self.clock: SimClock = FollowedClock(options.fps) if options.follow else make_clock(options.clock, options.fps)
+        self.follower: Follower | None = None
         self.ring: ShmRing | None = None
         self.loop: LiveLoop | None = None
         self.started = time.monotonic()
@@ -41,8 +44,13 @@ class Service:
                              min(self.options.fps, self.limits.max_rate),
                              sea_notice=lambda: {"type": "sea", **self.sea_state()})
         self.loop.start()
+        if self.options.follow is not None:
+            self.follower = Follower(self, self.options.follow)
+            self.follower.start()
 
     async def close(self) -> None:
+        if self.follower is not None:
+            await self.follower.stop()
         if self.loop is not None:
             await self.loop.stop()
         if self.ring is not None:
@@ -86,9 +94,13 @@ class Service:
                 return await self.live().frame_now(demand)
             return await self.sim.call_archive(self.sim.compute_at, t, demand)
 
-    async def replace_sea(self, sea: SeaState) -> None:
-        await self.sim.replace_sea(sea)
+    async def replace_sea(self, sea: SeaState, version: int | None = None) -> None:
+        await self.sim.replace_sea(sea, version)
         self.live().announce_sea()
+
+    def announce_clock(self) -> None:
+        """Every subscriber (a follower among them) learns of a clock change as a `clock` event."""
+        self.live().broadcast({"type": "clock", **self.clock_state()})
 
     def sea_state(self) -> dict:
         return {"version": self.sim.sea_version, "config_id": self.config_id(),
@@ -98,7 +110,11 @@ class Service:
         state = self.clock.state()
         latest = self.live().latest
         return {"t": state.t, "paused": state.paused, "rate": state.rate, "version": state.version,
-                "frame": None if latest is None else latest.index, "frame_t": None if latest is None else latest.t}
+                "frame": None if latest is None else latest.index, "frame_t": None if latest is None else latest.t,
+                **self.clock.describe(), **self._following()}
+
+    def _following(self) -> dict:
+        return {} if self.follower is None else {"follow": self.follower.report()}
 
     def device_label(self) -> str:
         backend = self.sim.ocean().backend
@@ -131,8 +147,8 @@ class Service:
         latest, state = loop.latest, loop.health()
         return {"status": state.pop("status"), "t": self.clock.now(), "frame": None if latest is None else latest.index,
                 "uptime": round(time.monotonic() - self.started, 3), "subscribers": len(loop.subscribers),
-                "loop": state}
+                "loop": state, **self._following()}
 
     def stats(self) -> dict:
         return {**self.live().stats(), "compute": {**self.sim.stats, "outputs": dict(self.sim.computed)},
-                "pending": self._pending}
+                "pending": self._pending, **self._following()}

@@ -120,9 +120,10 @@ class Simulation:
             self._live = self._archive = None
         self.closed = True
 
-    async def replace_sea(self, sea: SeaState) -> None:
+    async def replace_sea(self, sea: SeaState, version: int | None = None) -> None:
+        """The next sea version, or the one given (a follower numbers its seas as its leader does)."""
         async with self._changing:
-            await self._install(OceanConfig(sea, self.config.ocean), self.sea_version + 1)
+            await self._install(OceanConfig(sea, self.config.ocean), self.sea_version + 1 if version is None else version)
 
     async def _install(self, config: OceanConfig, version: int) -> None:
         """The archive lane takes the new sea first; the live lane's swap bumps sea_version on its own
