@@ -11,9 +11,9 @@ class Backend(Protocol):
     name: str
     dtype: type
 
-    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
-                half: bool = False) -> dict[str, np.ndarray]:
-        """The requested outputs of one cascade at time t, in the backend's dtype, or float16 when half.
+    def compute_frame(self, t: float, cascades: tuple[int, ...], outputs: frozenset[str], mix: FoamMix | None,
+                      half: bool = False) -> list[dict[str, np.ndarray]]:
+        """The requested outputs of each chosen cascade at time t, in the backend's dtype, or float16 when half.
         Foam, the whole surface's (blended from the history by mix), is carried by cascade 0's tile;
         other cascades' foam tiles are zero."""
         ...

@@ -93,9 +93,7 @@ class Ocean:
         if any(not 0 <= c < len(self.plan.cascades) for c in chosen):
             raise WhitecapError("cascades", f"must be indices below {len(self.plan.cascades)}, got {chosen!r}")
         mix = self._advance_foam(t) if "foam" in wanted else None
-        results = []
-        for c in chosen:
-            results.append(self.backend.compute(c, float(t), wanted, mix, half))
+        results = self.backend.compute_frame(float(t), chosen, wanted, mix, half)
         self._frames += 1
         frame_index = self._frames - 1 if index is None else index
         return Frame(float(t), frame_index, tuple(results), tuple(self.patches[c] for c in chosen), wanted, chosen)

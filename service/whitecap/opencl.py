@@ -172,8 +172,25 @@ class OpenCLBackend:
         c = self.cascades[cascade]
         return (np.float32(self.settings.chop), c.spacing, np.int32(self.settings.normals == "spectral"))
 
-    def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
-                half: bool = False) -> dict[str, np.ndarray]:
+    def compute_frame(self, t: float, cascades: tuple[int, ...], outputs: frozenset[str], mix: FoamMix | None,
+                      half: bool = False) -> list[dict[str, np.ndarray]]:
+        """Every chosen cascade's outputs at t, enqueued as one sequence with one wait at the end. With
+        foam, every cascade's strain goes into strain_g first, finest first, and cascade 0 comes last."""
+        foam = mix if "foam" in outputs and 0 in cascades else None
+        order = sorted(set(cascades) | (set(range(len(self.cascades))) if foam else set()), reverse=True)
+        results = {}
+        for cascade in order:
+            wanted = outputs if cascade in cascades else frozenset()
+            results[cascade] = self._enqueue(cascade, t, wanted, foam, half)
+        self.runtime.queue.finish()
+        for cascade in cascades:
+            if "foam" in outputs and not (foam and cascade == 0):
+                results[cascade]["foam"][...] = 0  # cascade 0 carries the whole surface's foam
+        return [results[c] for c in cascades]
+
+    def _enqueue(self, cascade: int, t: float, outputs: frozenset[str], foam: FoamMix | None,
+                 half: bool) -> dict[str, np.ndarray]:
+        """One cascade's launches and downloads; with foam, its strain added into strain_g too."""
         n, q = self.size, self.runtime.queue
         rt, out = self.runtime, dict(self.outputs_g)
         result, mapped = {}, []
@@ -185,34 +202,28 @@ class OpenCLBackend:
                 mapped.append(name)
             else:
                 result[name] = np.empty(shape, dtype)
-        foam = mix if cascade == 0 and "foam" in outputs else None
-        if self.fuses_height(outputs):
+        written = outputs - {"foam"} | ({"foam"} if foam and cascade == 0 else set())
+        if not foam and self.fuses_height(outputs):
             self._transform(cascade, t, outputs, height=(out["height"], half))
-        else:
-            if foam:
-                self._strain_of_finer_cascades(t)
-            self._assemble(cascade, t, outputs, foam, half, out)
-        for name in outputs:
-            if name == "foam" and not foam:
-                continue
+        elif foam:
+            slots_g = self._transform(cascade, t, outputs | {"jacobian"})
+            self._add_strain(cascade, slots_g)
+            if written:
+                self._surface(cascade, slots_g, written, foam if cascade == 0 else None, half, out)
+        elif outputs:
+            self._surface(cascade, self._transform(cascade, t, outputs), outputs, None, half, out)
+        for name in written:
             if name in mapped:
                 rt.record("download", rt.mapped_for_reading(out[name], result[name]))
             else:
                 rt.record("download", cl.enqueue_copy(q, result[name], out[name], is_blocking=False))
-        q.finish()
-        if "foam" in outputs and not foam:
-            result["foam"][...] = 0  # cascade 0 carries the whole surface's foam
         return result
 
-    def _assemble(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None, half: bool,
-                  out: dict[str, cl.Buffer]) -> None:
-        """The transforms, then the surface pass writing every requested output into out."""
-        """The transforms, then the surface pass writing every requested output into out; with mix (cascade
-        0 only), the whole surface's foam, once the finer cascades' strain is in strain_g."""
+    def _surface(self, cascade: int, slots_g: cl.Buffer, outputs: frozenset[str], mix: FoamMix | None, half: bool,
+                 out: dict[str, cl.Buffer]) -> None:
+        """The surface pass writing every requested output into out from the planes; with mix (cascade 0
+        only), the whole surface's foam from strain_g."""
         n = self.size
-        slots_g = self._transform(cascade, t, outputs)
-        if mix is not None:
-            self._add_strain(0, slots_g)
         bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
         mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
         self.runtime.record("surface", self.assemble(
@@ -233,14 +244,10 @@ class OpenCLBackend:
             self.strain_g))
         self.launches += 1
 
-    def _strain_of_finer_cascades(self, t: float) -> None:
-        for cascade in reversed(range(1, len(self.cascades))):
-            self._add_strain(cascade, self._transform(cascade, t, frozenset({"jacobian"})))
-
     def accumulate_foam(self, t: float, modes: tuple[int, int]) -> None:
         n = self.size
-        self._strain_of_finer_cascades(t)
-        self._add_strain(0, self._transform(0, t, frozenset({"jacobian"})))
+        for cascade in reversed(range(len(self.cascades))):
+            self._add_strain(cascade, self._transform(cascade, t, frozenset({"jacobian"})))
         self.runtime.record("foam step", self.accumulate(
             self.runtime.queue, (n // self.lanes, n), None, self.strain_g, self.foam_range, self.decay,
             cltypes.make_int2(*modes), *self.history_g,

@@ -51,6 +51,10 @@ class ReferenceBackend:
         names = required_fields(outputs, s.normals, s.chop)
         return self.fields(cascade, t, names) or {"h": np.zeros((s.size, s.size))}
 
+    def compute_frame(self, t: float, cascades: tuple[int, ...], outputs: frozenset[str], mix: FoamMix | None,
+                      half: bool = False) -> list[dict[str, np.ndarray]]:
+        return [self.compute(c, t, outputs, mix, half) for c in cascades]
+
     def compute(self, cascade: int, t: float, outputs: frozenset[str], mix: FoamMix | None,
                 half: bool = False) -> dict[str, np.ndarray]:
         s = self.settings
