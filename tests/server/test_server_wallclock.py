@@ -1,12 +1,12 @@
 """The wall clock: t = t0 + rate * (UTC now - epoch), the same in every process that shares the epoch,
 with live frames on the --fps grid so that two services send the same bytes for the same frame."""
 
-import struct
 import subprocess
 import sys
 import time
 
 import pytest
+from frames import frame_t, raw_frames
 from whitecap_client import Stream
 
 from whitecap.limits import T_MAX
@@ -14,8 +14,6 @@ from whitecap.server.clock import SimClock
 from whitecap.server.wallclock import ClockOptions, WallClock, make_clock, parse_epoch
 
 FPS = 30.0
-FRAME_INDEX = struct.Struct("<Q")  # at offset 8 of a binary frame message (clients/PROTOCOL.md)
-FRAME_T = struct.Struct("<d")  # at offset 16
 
 
 class FakeUtc:
@@ -87,16 +85,6 @@ def test_a_bad_clock_flag_is_one_line_and_exit_code_2(flags, field):
     assert len(lines) == 1 and lines[0].startswith(f"whitecap: error: {field}"), done.stderr
 
 
-def raw_frames(stream: Stream, count: int) -> dict[int, bytes]:
-    """The next count binary frame messages, as sent, by frame index."""
-    frames: dict[int, bytes] = {}
-    while len(frames) < count:
-        message = stream.ws.recv(stream.timeout)
-        if isinstance(message, bytes):
-            frames[FRAME_INDEX.unpack_from(message, 8)[0]] = message
-    return frames
-
-
 def bracketed_clock(client) -> tuple[float, dict, float]:
     before = time.time()
     clock = client.clock()
@@ -122,7 +110,7 @@ def test_two_services_on_one_epoch_agree_on_t_and_send_the_same_frames(start_ser
                 mine.update(raw_frames(one, 5))
                 theirs.update(raw_frames(other, 5))
         for index in mine.keys() & theirs.keys():
-            assert FRAME_T.unpack_from(mine[index], 16)[0] == index / FPS
+            assert frame_t(mine[index]) == index / FPS
             assert mine[index] == theirs[index]
         moved = a.set_clock(t=5.0)  # a change re-anchors that service's wall clock alone
         assert moved["mode"] == "wall" and moved["t0"] == 5.0 and moved["epoch"] > epoch
