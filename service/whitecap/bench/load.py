@@ -147,7 +147,10 @@ class LoadReport:
         return Table("Service load (loopback)", ("", "measured"), rows)
 
 
-async def _drive(service: ServiceProcess, settings: LoadSettings) -> tuple[list[Reception], TileStats, dict]:
+async def _drive(service: ServiceProcess, settings: LoadSettings,
+                 probe: HealthProbe) -> tuple[list[Reception], TileStats, dict]:
+    """The load; health is probed from the moment every subscriber has its first frame (a service
+    building its first 512² frame is starting, not stalled) until the window closes."""
     async with httpx.AsyncClient(base_url=service.url, timeout=30.0) as client:
         offset = await clock_offset(client)
         window = Window(settings.subscribers, settings.warmup, settings.seconds)
@@ -158,8 +161,9 @@ async def _drive(service: ServiceProcess, settings: LoadSettings) -> tuple[list[
         tasks += [asyncio.create_task(fetch_tiles(client, window, tiles, i)) for i in range(settings.tile_clients)]
         try:
             await window.all_arrived.wait()
-            await asyncio.sleep(max(window.end - time.monotonic(), 0.0))
-            stats = (await client.get("/v1/stats")).json()  # before anyone disconnects
+            with probe:
+                await asyncio.sleep(max(window.end - time.monotonic(), 0.0))
+                stats = (await client.get("/v1/stats")).json()  # before anyone disconnects
         finally:
             window.closed.set()
             await asyncio.gather(*tasks)
@@ -171,8 +175,8 @@ def run_load(config: OceanConfig, device: str | None, settings: LoadSettings = L
                                                          config.ocean.normals))
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-load-") as folder:
         with running_service(service_config, Path(folder), device, *settings.service_args()) as service:
-            with HealthProbe(service.url, settings.health_period) as probe:
-                receptions, tiles, stats = asyncio.run(_drive(service, settings))
+            probe = HealthProbe(service.url, settings.health_period)
+            receptions, tiles, stats = asyncio.run(_drive(service, settings, probe))
     latencies = [x for r in receptions for x in r.latencies]
     health = probe.latencies
     problems = [e for r in receptions for e in r.errors] + tiles.failures + probe.failures
