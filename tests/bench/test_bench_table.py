@@ -1,8 +1,14 @@
 """Tables for the terminal and Markdown, and number formats."""
 
+from whitecap.bench.errors import Errors
+from whitecap.bench.grid import WHITECAP, Case
+from whitecap.bench.run import Result
 from whitecap.bench.sea import describe_run, describe_sea
+from whitecap.bench.summary import summary_table
 from whitecap.bench.table import TERMINAL_WIDTH, Table, error_cell, ms
+from whitecap.bench.targets import targets_table
 from whitecap.bench.throughput import Throughput, throughput_table
+from whitecap.bench.timing import Timing
 from whitecap.config import load_config
 
 TABLE = Table("Title", ("name", "ms"), (("whitecap", "1.5"), ("numpy float64", "-"), ("pyfftw", "12.3")), ("a note",))
@@ -51,3 +57,19 @@ def test_the_sea_is_said_in_words():
         "frame at t = 100 s")
     beaufort = load_config(None, {"sea": {"spectrum": "pierson-moskowitz", "beaufort": 6, "depth": 30}})
     assert describe_sea(beaufort.sea).startswith("Pierson–Moskowitz, Beaufort 6 (U10 12.3 m/s), depth 30 m (Hs ")
+
+
+def _result(implementation: str, device: str, size: int, seconds: float, height_error: float) -> Result:
+    case = Case(implementation, device, size, 1, "frame", "finite-difference")
+    return Result(case, Timing((seconds,) * 5), None, Errors(height=height_error), Errors(height=0.1))
+
+
+def test_with_two_devices_the_summary_names_each_and_the_targets_say_where():
+    results = [_result(WHITECAP, "0:0", 512, 0.004, 2e-7), _result(WHITECAP, "1:0", 512, 0.001, 3e-7),
+               _result("pyfftw complex64 x2", "cpu", 512, 0.012, 4e-6)]
+    summary = summary_table(results)
+    assert [row[0] for row in summary.rows] == ["whitecap 0:0", "whitecap 1:0", "pyfftw complex64 x2"]
+    assert [row[2] for row in summary.rows] == ["1×", "0.25×", "3×"]  # against the first device's whitecap
+    targets = targets_table(results, ("0:0", "1:0"), bake_fps=None)
+    assert targets.title == "Targets" and targets.rows[0][0] == "full frame 512² vs pyFFTW complex64 (0:0)"
+    assert all(len(line) <= TERMINAL_WIDTH for line in summary.terminal().splitlines() + targets.terminal().splitlines())
