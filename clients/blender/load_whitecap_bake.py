@@ -309,12 +309,12 @@ def main(argv: list[str]) -> int:
     parser.add_argument("bake_dir", type=Path, help="folder of a `whitecap bake --layout blender`")
     parser.add_argument("--object", help="add the modifiers to this mesh object instead of a new grid")
     args = parser.parse_args(argv)
-    target = None
-    if args.object:
-        target = bpy.data.objects.get(args.object)
-        if target is None or target.type != "MESH":
-            parser.error(f"--object: no mesh object named {args.object!r}")
     try:
+        target = None
+        if args.object:
+            target = bpy.data.objects.get(args.object)
+            if target is None or target.type != "MESH":
+                raise ValueError(f"--object: no mesh object named {args.object!r}")
         obj = load(args.bake_dir, target)
     except (ValueError, KeyError, OSError, RuntimeError) as error:
         print(f"load_whitecap_bake: error: {error}", file=sys.stderr)

@@ -114,18 +114,26 @@ def test_cascades_stack_as_the_sum_of_each_cascade_at_the_rest_point(bpy_python,
 def test_a_folder_blender_cannot_read_is_one_line_and_exit_2(bpy_python, tmp_path, make, message):
     folder = tmp_path / "bake"
     make(folder)
-    done = subprocess.run([bpy_python, str(HELPER), str(folder)], capture_output=True, text=True, timeout=300)
+    done = helper(bpy_python, str(folder))
     errors = [line for line in done.stderr.splitlines() if line.startswith("load_whitecap_bake:")]
     assert done.returncode == 2 and errors == [f"load_whitecap_bake: error: {folder} {message}"], done.stderr
     assert "Traceback" not in done.stderr
 
 
+def helper(python: str, *argv: str) -> subprocess.CompletedProcess:
+    return subprocess.run([python, str(HELPER), "--", *argv], capture_output=True, text=True, timeout=300)
+
+
 def test_the_helper_runs_as_a_script_and_says_what_it_loaded(bpy_python, tmp_path):
     bake(tmp_path / "bake", "--size", "16", "--cascades", "2")
-    done = subprocess.run([bpy_python, str(HELPER), "--", str(tmp_path / "bake")], capture_output=True, text=True,
-                          timeout=300)
+    done = helper(bpy_python, str(tmp_path / "bake"))
     assert done.returncode == 0, done.stderr[-2000:]
     assert f"load_whitecap_bake: whitecap bake: 2 cascades from {tmp_path / 'bake'}" in done.stdout
+    onto = helper(bpy_python, str(tmp_path / "bake"), "--object", "Cube")  # the bpy module's startup scene
+    assert onto.returncode == 0 and "load_whitecap_bake: Cube: 2 cascades from" in onto.stdout, onto.stderr[-2000:]
+    missing = helper(bpy_python, str(tmp_path / "bake"), "--object", "Nope")
+    assert missing.returncode == 2 and missing.stderr.strip().splitlines()[-1] == (
+        "load_whitecap_bake: error: --object: no mesh object named 'Nope'")
 
 
 def test_the_add_on_imports_a_bake_from_the_file_menu_operator(bpy_python, tmp_path):
