@@ -132,7 +132,7 @@ def run(args: argparse.Namespace) -> int:
     if name is not None and Path("/dev/shm", name).exists():
         raise ConfigError(f"shm: /dev/shm/{name} already exists: another service publishes there, or a killed one "
                           f"left it; choose another --shm or remove the file")
-    if not _is_loopback(options.host) and options.token is None:
+    if not _is_loopback(options.host) and options.token is None and options.follow is None:
         print(f"whitecap: warning: listening on {options.host} without --token: anyone who can reach it may "
               "change the sea and the clock", file=sys.stderr)
     sock = listen(options.host, options.port)
