@@ -10,7 +10,7 @@ from whitecap.ocean import Ocean
 from whitecap.opencl import LANES, fft_strategy, packed_h0
 from whitecap.runtime import choose_device
 from whitecap.sea import SeaState
-from whitecap.settings import OUTPUTS
+from whitecap.settings import OUTPUTS, FoamSettings
 
 HEIGHT_RMS = 1e-6  # of sigma_h; measured 1.6e-7 at N=256 on PoCL
 NORMAL_RMS_DEG = 0.01  # measured 5e-6 degrees
@@ -68,7 +68,8 @@ def test_each_output_alone_matches_the_reference(device, outputs):
 
 
 def test_large_grids_match_the_reference(device):
-    ref, cl = pair(device, SEAS["jonswap"], size=1024, patch=2000.0)
+    # a short foam history: the grid's size is under test here; the history's length is the foam tests' subject
+    ref, cl = pair(device, SEAS["jonswap"], size=1024, patch=2000.0, foam=FoamSettings(warmup=0.2))
     assert_close(ref.frame(3.0, OUTPUTS), cl.frame(3.0, OUTPUTS))
 
 

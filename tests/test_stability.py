@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from whitecap import Ocean, SeaState
-from whitecap.settings import OUTPUTS
+from whitecap.settings import OUTPUTS, FoamSettings
 
 WINDS = [0.0, 0.5, 60.0]
 PATCHES = [1.0, 100e3]
@@ -32,7 +32,8 @@ def test_extreme_seas_give_finite_fields(device, wind, patch, depth):
 @pytest.mark.parametrize("size", [16, 2048])
 def test_grid_size_extremes_give_finite_fields(device, size):
     sea = SeaState(spectrum="jonswap", wind_speed=60.0, fetch=1e6)
-    o = Ocean(sea, size=size, patch=5000.0, chop=3.0, cascades=2, backend="opencl", device=device)
+    foam = FoamSettings(warmup=0.2)  # a short history: the grid's size is under test, not the history's length
+    o = Ocean(sea, size=size, patch=5000.0, chop=3.0, cascades=2, foam=foam, backend="opencl", device=device)
     f = o.frame(1e9, OUTPUTS)
     for c in f.cascades:
         for name in OUTPUTS:
