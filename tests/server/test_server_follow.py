@@ -3,6 +3,7 @@ of the leader reaches the followers, which then serve the same tiles, ETags, poi
 frames and shared-memory slots; they refuse changes of their own, and they survive their leader."""
 
 import os
+import re
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,9 +11,18 @@ from pathlib import Path
 import httpx
 import numpy as np
 import pytest
+import yaml
 from frames import raw_frames, wait_for
 from service_process import SEA, ServiceProcess
 from whitecap_client import ShmReader, Stream, WhitecapError
+
+from whitecap.cli import build_parser
+from whitecap.config import ConfigError
+from whitecap.server.command import options_from_args
+from whitecap.server.follower import follower_config
+from whitecap.server.wallclock import check_clock
+
+REPO = Path(__file__).resolve().parents[2]
 
 TOKEN = "leader-token"
 CHANGE_SECONDS = 10.0  # a deadline for correctness; bench_follow.py measures the delay (target: 1 s)
@@ -148,3 +158,23 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
         wait_for(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives")
         assert read(follower, "/v1/sea")["version"] > changed["version"]  # its own count keeps rising
         assert [tile[:2] for tile in tiles_of(follower, 12.5)] == [tile[:2] for tile in tiles_of(displays.leader, 12.5)]
+
+
+def test_the_compose_file_runs_a_leader_on_the_wall_clock_and_two_followers_of_it():
+    compose = yaml.safe_load((REPO / "docker" / "compose.followers.yaml").read_text())["services"]
+    serve = build_parser("serve")
+    commands = {name: [re.sub(r"\$\{\w+:-(.*?)\}", r"\1", part) for part in service["command"]]  # compose's defaults
+                for name, service in compose.items()}
+    assert all(command[:2] == ["whitecap", "serve"] for command in commands.values())
+    leader = options_from_args(serve.parse_args(commands.pop("leader")[1:]))
+    assert leader.clock.mode == "wall" and "leader" in leader.allowed_hosts
+    check_clock(leader.clock, leader.limits.max_clock_rate)  # the default epoch is in range
+    rings = set()
+    for name, command in commands.items():
+        follower = options_from_args(serve.parse_args(command[1:]))
+        assert follower.follow == f"http://leader:{leader.port}" and follower.shm is not None
+        assert compose[name]["depends_on"]["leader"]["condition"] == "service_healthy"
+        rings.add(follower.shm)
+        with pytest.raises(ConfigError, match="from its leader"):  # a follower computes the leader's ocean
+            follower_config(serve.parse_args([*command[1:], "--size", "64"]), follower.follow)
+    assert len(rings) == len(commands) == 2
