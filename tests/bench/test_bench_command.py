@@ -17,7 +17,7 @@ def test_quick_run_writes_its_files(tmp_path):
     done = subprocess.run(command, capture_output=True, text=True, timeout=HANG_S)
     assert done.returncode == 0, done.stderr[-2000:]
     for title in ("Full frame, one cascade: median ms per frame", "Targets on ", "Profile: launches and device time",
-                  "Throughput (frames/s)"):
+                  "Throughput (frames/s)", "Foam: whitecap coverage of fully developed seas"):
         assert title in done.stdout
     assert "Every configuration" not in done.stdout  # the full grid is in the files
     wide = [line for line in done.stdout.splitlines() if len(line) > TERMINAL_WIDTH]
@@ -38,6 +38,8 @@ def test_quick_run_writes_its_files(tmp_path):
     markdown = (tmp_path / "bench.md").read_text()
     assert markdown.startswith("# whitecap bench") and "### Every configuration: run time against error" in markdown
     assert "Profile: launches and device time per stage" in markdown
+    assert [row["wind"] for row in data["foam"]["coverage"]] == [3.0, 10.0, 20.0]
+    assert (tmp_path / "foam.png").read_bytes()[:4] == b"\x89PNG"
 
 
 @pytest.mark.parametrize("argv, field", [

@@ -8,6 +8,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from whitecap.bench.foam import FoamRun, foam_table, measure_foam, plot_foam
 from whitecap.bench.machine import Machine, describe
 from whitecap.bench.plot import plot
 from whitecap.bench.profile import Profile, profile_all, profile_table
@@ -26,19 +27,21 @@ PROFILE_FRAMES = {True: 5, False: 20}  # by quick
 
 @dataclass(frozen=True)
 class Extras:
-    """What a run adds beside the grid: skipped peers, the profile and the throughput rows."""
+    """What a run adds beside the grid: skipped peers, the profile, the throughput and the foam rows."""
 
     missing: tuple[str, ...]
     profiles: tuple[Profile, ...]
     throughput: tuple[Throughput, ...]
+    foam: FoamRun | None = None
 
     @classmethod
     def collect(cls, plan: Plan, results: list[Result], missing: list[str], profile: bool, throughput: bool,
-                progress: Callable[[str], None]) -> "Extras":
+                progress: Callable[[str], None], foam: bool = False) -> "Extras":
         profiles = (profile_all(plan.config, [r.case for r in results], plan.t, PROFILE_FRAMES[plan.quick], progress)
                     if profile else [])
         rows = measure_throughput(plan, progress) if throughput else ()
-        return cls(tuple(missing), tuple(profiles), tuple(rows))
+        coverage = measure_foam(plan.config.ocean, plan.grid.devices[0], plan.quick, progress) if foam else None
+        return cls(tuple(missing), tuple(profiles), tuple(rows), coverage)
 
 
 def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = False) -> list[Table]:
@@ -55,6 +58,8 @@ def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = F
         found.append(profile_table(list(extras.profiles), per_stage=not terminal))
     if extras.throughput:
         found.append(throughput_table(list(extras.throughput), details=not terminal))
+    if extras.foam:
+        found.append(foam_table(extras.foam))
     return found
 
 
@@ -66,12 +71,11 @@ def write_outputs(folder: Path, plan: Plan, results: list[Result], extras: Extra
     header = ["# whitecap bench", "", *(f"- {line}" for line in machine.lines()), f"- sea: {sea}", ""]
     (folder / "bench.md").write_text("\n".join([*header, *(t.markdown() for t in tables(plan, results, extras))]))
     (folder / "bench.json").write_text(json.dumps(_json(plan, results, extras, machine), indent=1))
-    try:
-        plot(results, machine, sea, folder / "bench.png")
-        written = "bench.md (every configuration), bench.json and bench.png"
-    except ImportError:
-        written = ("bench.md (every configuration) and bench.json (no bench.png: matplotlib is not installed; "
-                   "pip install 'whitecap[bench]')")
+    plot(results, machine, sea, folder / "bench.png")
+    written = "bench.md (every configuration), bench.json and bench.png"
+    if extras.foam:
+        plot_foam(extras.foam, folder / "foam.png")
+        written += " and foam.png (coverage against Monahan)"
     lines = [textwrap.fill(line, TERMINAL_WIDTH, subsequent_indent="  ")
              for line in (*machine.short_lines(), f"sea: {sea}")]
     return "\n".join([*lines, "", *(t.terminal() for t in tables(plan, results, extras, terminal=True)),
@@ -90,4 +94,5 @@ def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -
             "config": plan.config.as_dict(), "t": plan.t,
             "results": [result(r) for r in results], "not_run": list(extras.missing),
             "profiles": [dataclasses.asdict(p) for p in extras.profiles],
-            "throughput": [dataclasses.asdict(t) for t in extras.throughput]}
+            "throughput": [dataclasses.asdict(t) for t in extras.throughput],
+            "foam": dataclasses.asdict(extras.foam) if extras.foam else None}

@@ -31,6 +31,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     bench.add_argument("--profile", action="store_true", help="also launches per frame and device time per stage")
     bench.add_argument("--throughput", action=argparse.BooleanOptionalAction, default=True,
                        help="bake and service frames/s (default: on)")
+    bench.add_argument("--foam", action=argparse.BooleanOptionalAction, default=True,
+                       help="whitecap coverage against the wind beside Monahan's curve, and foam's cost (default: on)")
     bench.add_argument("--out", type=Path, default=Path("bench-results"), metavar="DIR",
                        help="folder for bench.md, bench.json and bench.png (default ./bench-results)")
     load = parser.add_argument_group("load (instead of the grid: a loopback load on `whitecap serve`)")
@@ -97,7 +99,7 @@ def run(args: argparse.Namespace) -> int:
     plan = Plan(config, grid, tuple(peers), QUICK if args.quick else FULL, args.time, args.quick)
     results = run_bench(plan, progress=_progress)
     extras = Extras.collect(plan, results, missing, profile=args.profile, throughput=args.throughput,
-                            progress=_progress)
+                            progress=_progress, foam=args.foam)
     text = write_outputs(args.out, plan, results, extras, chosen)
     print(text)
     failed = [r for r in results if r.timing is None and r.case.implementation in (WHITECAP, REFERENCE)]
