@@ -18,8 +18,6 @@ from whitecap import cli
 from whitecap.config import load_config
 from whitecap.server import ServiceOptions, create_app
 
-REPO = Path(__file__).resolve().parents[2]
-
 
 def compute_threads() -> list[threading.Thread]:
     return [t for t in threading.enumerate() if t.name.startswith("whitecap-compute")]

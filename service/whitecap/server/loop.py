@@ -157,7 +157,7 @@ class LiveLoop:
                 self.last_error = (time.monotonic(), f"{type(error).__name__}: {error}"[:300])
                 log.exception("live tick failed")
                 self._fail_waiting(error)
-                await self._sleep_until(time.monotonic() + 1.0 / self.max_rate)
+                await asyncio.sleep(1.0 / self.max_rate)  # not woken early: a failing tick must not spin
                 continue
             if not progressed:
                 self._progress = time.monotonic()

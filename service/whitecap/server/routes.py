@@ -5,6 +5,7 @@ import json
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Query, Request, Response
+import numpy as np
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, StrictBool
 
@@ -128,6 +129,8 @@ async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.Til
 def _render(frame: SimFrame, channel: str, params: tiles.TileParams, region: tiles.Region,
             preview: tuple[float, float]) -> bytes:
     tile = tiles.cut(frame.fields[params.cascade][channel], region, channel)
+    if not np.isfinite(tile).all():  # a bug, not the client's: never served, let alone cached as immutable
+        raise RuntimeError(f"the engine made non-finite {channel} samples at t={frame.t!r}")
     meta = {"channel": channel, "t": repr(frame.t), "frame": str(frame.index), "cascade": str(params.cascade),
             "lod": str(params.lod)}
     return tiles.encode(tile, params.format, params.dtype, meta, preview)
