@@ -94,3 +94,11 @@ def frames_within(ws: ClientConnection, seconds: float) -> list[float]:
         if isinstance(message, bytes):
             arrivals.append(time.monotonic())
     return arrivals
+
+
+def next_frame(ws: ClientConnection, timeout: float = 60.0) -> float:
+    """Seconds until the next binary frame (texts before it are skipped); the first frames of a new
+    demand may wait for kernels that PoCL builds at their first launch."""
+    started = time.monotonic()
+    wait_until(lambda: isinstance(ws.recv(timeout), bytes) or None, timeout, "a frame")
+    return time.monotonic() - started

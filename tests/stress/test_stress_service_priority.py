@@ -7,7 +7,7 @@ import threading
 import httpx
 import pytest
 
-from service_attacks import frames_within, serving, subscribed, wait_until
+from service_attacks import frames_within, next_frame, serving, subscribed, wait_until
 
 pytestmark = pytest.mark.stress
 RATE = 30.0
@@ -28,7 +28,8 @@ def test_foam_tiles_at_fresh_times_leave_the_stream_its_rate(tmp_path, device):
                     fetched.append(answer.status_code)
 
         with subscribed(service, rate=RATE) as ws:
-            frames_within(ws, 1.0)  # warm: the first frames build the live foam history
+            next_frame(ws)
+            frames_within(ws, 1.0)  # warm
             clients = [threading.Thread(target=fetch) for _ in range(CLIENTS)]
             for client in clients:
                 client.start()

@@ -2,7 +2,6 @@
 allowed subscriber neither delays its own first frame nor anyone else's, nor "now" tiles."""
 
 import json
-import time
 
 import httpx
 import pytest
@@ -10,7 +9,7 @@ from websockets.exceptions import ConnectionClosed
 
 from whitecap.server.stream import MIN_RATE
 
-from service_attacks import frames_within, serving, subscribed, wait_until
+from service_attacks import frames_within, next_frame, serving, subscribed
 
 pytestmark = pytest.mark.stress
 SIZE = ("--size", "32")
@@ -39,10 +38,10 @@ def test_a_rate_outside_the_range_or_not_a_number_is_refused(service_on):
 
 def test_the_slowest_subscriber_gets_its_first_frame_at_once_and_stalls_nobody(service_on):
     url = service_on.url
+    with subscribed(service_on, rate=30) as warm:
+        next_frame(warm)  # the kernels built
     with subscribed(service_on, rate=MIN_RATE) as slow:
-        started = time.monotonic()
-        first = wait_until(lambda: isinstance(slow.recv(10), bytes) or None, 10, "the slow subscriber's frame")
-        assert first and time.monotonic() - started < 2.0  # it waited a whole period (10 s at 0.1 Hz) before
+        assert next_frame(slow) < 2.0  # it waited a whole period (10 s at 0.1 Hz) before
         for _ in range(50):  # more than --max-pending: no "now" request keeps a slot
             assert httpx.get(url + "/v1/tiles/height", timeout=15).status_code == 200
         with subscribed(service_on, rate=30) as fast:
@@ -54,17 +53,16 @@ def test_the_slowest_subscriber_gets_its_first_frame_at_once_and_stalls_nobody(s
 
 def test_a_changed_rate_takes_effect_at_the_next_tick(service_on):
     with subscribed(service_on, rate=MIN_RATE) as ws:
-        wait_until(lambda: isinstance(ws.recv(10), bytes) or None, 10, "the first frame")
+        next_frame(ws)
         ws.send(json.dumps({"type": "subscribe", "channels": ["height"], "rate": 0.1}))
-        started = time.monotonic()
-        wait_until(lambda: isinstance(ws.recv(10), bytes) or None, 10, "the frame after the change")
-        assert time.monotonic() - started < 2.0
+        assert next_frame(ws) < 2.0
 
 
 def test_health_counts_the_ticks_of_the_last_second(service_on):
     idle = httpx.get(service_on.url + "/v1/health").json()
     assert idle["status"] == "ok" and idle["loop"]["tick_rate"] == 0.0
     with subscribed(service_on, rate=20) as ws:
+        next_frame(ws)
         frames_within(ws, 1.5)
         busy = httpx.get(service_on.url + "/v1/health").json()
     assert busy["status"] == "ok" and 10 <= busy["loop"]["ticks_last_second"] <= 25, busy

@@ -14,7 +14,7 @@ from whitecap.limits import T_MAX
 from whitecap.ocean import Ocean
 from whitecap.sea.dispersion import omega
 
-from service_attacks import frames_within, serving, subscribed, wait_until
+from service_attacks import frames_within, next_frame, serving, subscribed, wait_until
 
 pytestmark = pytest.mark.stress
 BEYOND = (1e308, -1e308, 1e19, 4e16, T_MAX * (1 + 1e-12), -T_MAX * (1 + 1e-12))
@@ -70,8 +70,9 @@ def test_times_beyond_the_bound_are_422_naming_it_and_the_bound_itself_is_served
 
 def test_the_clock_running_into_the_bound_holds_there_and_the_loop_keeps_ticking(tmp_path, device):
     with serving(tmp_path, device, "--size", "32") as service, httpx.Client(base_url=service.url) as http:
-        assert http.put("/v1/clock", json={"t": T_MAX - 0.5, "rate": 4}).status_code == 200
         with subscribed(service, channels=["height", "foam"], rate=20) as ws:
+            next_frame(ws)
+            assert http.put("/v1/clock", json={"t": T_MAX - 0.5, "rate": 4}).status_code == 200
             wait_until(lambda: http.get("/v1/clock").json()["t"] == T_MAX, 10, "the clock at the bound")
             arrivals = frames_within(ws, 1.5)
         health = http.get("/v1/health").json()
