@@ -25,6 +25,7 @@ from whitecap.server.wallclock import WallClock
 from whitecap.settings import OceanSettings
 
 if TYPE_CHECKING:
+    from whitecap.ocean import Ocean
     from whitecap.server.service import Service
 
 log = logging.getLogger("whitecap.server")
@@ -98,6 +99,7 @@ class Follower:
         self.last_error: tuple[float, str] | None = None
         self.last_change: dict[str, Any] | None = None
         self._task: asyncio.Task | None = None
+        self._building: tuple[SeaState, asyncio.Task] | None = None  # oceans of the leader's next sea
 
     def start(self) -> None:
         self._task = asyncio.create_task(self._run(), name="whitecap-follower")
@@ -106,6 +108,7 @@ class Follower:
         if self._task is not None:
             self._task.cancel()
             await asyncio.gather(self._task, return_exceptions=True)
+        await self._drop_building()
 
     async def _run(self) -> None:
         delay = BACKOFF_S[0]
@@ -166,7 +169,11 @@ class Follower:
 
     async def _on_event(self, event: dict[str, Any]) -> None:
         kind = event.get("type")
-        if kind == "sea":
+        if kind == "sea_building":
+            await self._drop_building()
+            sea = SeaState.model_validate(event["sea"])
+            self._building = (sea, asyncio.create_task(self.service.sim.build_sea(sea)))
+        elif kind == "sea":
             await self._apply_sea(event["version"], SeaState.model_validate(event["sea"]), event["config_id"])
         elif kind == "clock":
             self._apply_clock(event)
@@ -179,8 +186,27 @@ class Follower:
         self.leader_sea_version, self.leader_config_id = version, config_id
         ours = version + self.base
         if ours > self.service.sim.sea_version:
-            await self.service.replace_sea(sea, version=ours)
+            await self.service.replace_sea(sea, version=ours, built=await self._built_for(sea))
             self._changed("sea", ours)
+
+    async def _built_for(self, sea: SeaState) -> "tuple[Ocean, Ocean] | None":
+        """The oceans built since the leader began this sea, if they are this sea's and were built."""
+        if self._building is None or self._building[0] != sea:
+            await self._drop_building()
+            return None
+        task = self._building[1]
+        self._building = None
+        try:
+            return await task
+        except WhitecapError:
+            return None  # the engine refused it here: building again gives the error its place
+
+    async def _drop_building(self) -> None:
+        if self._building is not None:
+            task, self._building = self._building[1], None
+            built = (await asyncio.gather(task, return_exceptions=True))[0]
+            if isinstance(built, tuple):
+                await self.service.sim.discard(built)
 
     def _apply_clock(self, clock: dict[str, Any]) -> None:
         version = clock["version"]

@@ -7,12 +7,13 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from whitecap.config import OceanConfig
+from whitecap.errors import WhitecapError
+from whitecap.ocean import Ocean
 from whitecap.opencl import CHANNELS
 from whitecap.runtime import list_devices
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
 from whitecap.server.follower import FollowedClock, Follower
-from whitecap.errors import WhitecapError
 from whitecap.server.loop import LiveLoop
 from whitecap.server.options import ServiceOptions
 from whitecap.server.ring import RingGeometry, ShmRing
@@ -94,8 +95,12 @@ class Service:
                 return await self.live().frame_now(demand)
             return await self.sim.call_archive(self.sim.compute_at, t, demand)
 
-    async def replace_sea(self, sea: SeaState, version: int | None = None) -> None:
-        await self.sim.replace_sea(sea, version)
+    async def replace_sea(self, sea: SeaState, version: int | None = None,
+                          built: tuple[Ocean, Ocean] | None = None) -> None:
+        """Subscribers hear of the sea twice: `sea_building` as its oceans start to build (so that
+        followers build theirs meanwhile), then `sea` once it is in place."""
+        self.live().broadcast({"type": "sea_building", "sea": sea.model_dump(mode="json")})
+        await self.sim.replace_sea(sea, version, built)
         self.live().announce_sea()
 
     def announce_clock(self) -> None:

@@ -120,16 +120,27 @@ class Simulation:
             self._live = self._archive = None
         self.closed = True
 
-    async def replace_sea(self, sea: SeaState, version: int | None = None) -> None:
-        """The next sea version, or the one given (a follower numbers its seas as its leader does)."""
+    async def replace_sea(self, sea: SeaState, version: int | None = None,
+                          built: tuple[Ocean, Ocean] | None = None) -> None:
+        """The next sea version, or the one given (a follower numbers its seas as its leader does);
+        built: the oceans that build_sea made for this sea."""
         async with self._changing:
-            await self._install(OceanConfig(sea, self.config.ocean), self.sea_version + 1 if version is None else version)
+            await self._install(OceanConfig(sea, self.config.ocean),
+                                self.sea_version + 1 if version is None else version, built)
 
-    async def _install(self, config: OceanConfig, version: int) -> None:
+    async def build_sea(self, sea: SeaState) -> tuple[Ocean, Ocean]:
+        """The oceans of a sea, ahead of its change (a follower builds while its leader does)."""
+        return await self._build_both(OceanConfig(sea, self.config.ocean))
+
+    async def discard(self, built: tuple[Ocean, Ocean]) -> None:
+        for lane, ocean in zip(self._lanes(), built):
+            await lane.call(ocean.close)
+
+    async def _install(self, config: OceanConfig, version: int, built: tuple[Ocean, Ocean] | None = None) -> None:
         """The archive lane takes the new sea first; the live lane's swap bumps sea_version on its own
         thread, so that every live frame after it carries the new version, and none before it."""
         live, archive = self._lanes()
-        new_live, new_archive = await self._build_both(config)
+        new_live, new_archive = built or await self._build_both(config)
         await archive.call(self._swap_archive, new_archive, version)
         self.configs[version] = config
         while len(self.configs) > KEPT_VERSIONS:
