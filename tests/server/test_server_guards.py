@@ -88,6 +88,16 @@ def test_serve_says_where_it_is_at_start(shared_service):
     assert f"{shared_service.url}/docs" in log and "shm     off" in log
 
 
+def test_the_token_may_come_from_a_file(start_service, device, tmp_path):
+    (tmp_path / "token").write_text("from-a-file\n")
+    service = start_service(device, "--size", "16", "--token-file", str(tmp_path / "token"))
+    assert "from-a-file" not in " ".join(service.args)  # nothing for `ps` to show
+    with httpx.Client(base_url=service.url) as http:
+        assert http.put("/v1/clock", json={"paused": True}).status_code == 401
+        owner = {"Authorization": "Bearer from-a-file"}
+        assert http.put("/v1/clock", json={"paused": True}, headers=owner).json()["paused"] is True
+
+
 def test_a_port_in_use_is_one_line_and_exit_2(capsys):
     with listen("127.0.0.1", 0) as taken:
         port = taken.getsockname()[1]

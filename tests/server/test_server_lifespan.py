@@ -91,7 +91,7 @@ def test_bad_settings_exit_2_with_one_line_naming_the_field(capsys, monkeypatch)
     monkeypatch.setattr(uvicorn.Server, "run", must_not_start)
     cases = [(["--size", "2048"], "ocean.size"), (["--shm-channels", "salinity"], "shm_channels"),
              (["--shm", "a/b"], "shm"), (["--port", "70000"], "port"), (["--max-rate", "0"], "max_rate"),
-             (["--fps", "-1"], "fps")]
+             (["--fps", "-1"], "fps"), (["--token-file", "/nonexistent/token"], "token_file")]
     for args, field in cases:
         code, err = serve(capsys, "--hs", "2", "--tp", "8", *args)
         assert code == 2 and err.startswith(f"whitecap: error: {field}") and err.count("\n") == 1, (args, err)
