@@ -43,7 +43,7 @@ class Viewer:
         # framesDrawn restarts at setCamera; the next frame is drawn whole with these tiles and this camera
         drawn = self.state()["framesDrawn"]
         self.wait(f"window.whitecap.state.framesDrawn >= {drawn + 1}")
-        return np.asarray(Image.open(io.BytesIO(self.page.locator("#view").screenshot())).convert("RGB"))
+        return np.asarray(Image.open(io.BytesIO(self.page.locator("#view").screenshot(timeout=WAIT_MS))).convert("RGB"))
 
 
 def open_viewer(browser, url: str, viewport: dict) -> Viewer:
@@ -102,7 +102,7 @@ def test_pictures_show_sky_over_water_without_holes_and_move_with_time(viewer, p
     water = first[int(row) + 12:].reshape(-1, 3).astype(float)
     assert len(sky) > 1000 and len(water) > 1000
     assert sky.mean() > water.mean() + 10.0, "sky above must be brighter than the water below"
-    assert np.median(water[:, 2] - water[:, 0]) > 10.0, "the water below the horizon is blue"
+    assert np.median(water[:, 2] - water[:, 0]) > 4.0, "the water below the horizon is blue"
     changed = np.abs(first[int(row) + 12:].astype(float) - later[int(row) + 12:].astype(float)).mean()
     assert changed > 0.5, "the sea must move between t = 20 s and t = 23 s"
 

@@ -7,7 +7,7 @@ export const OPTICS = {
   foamAlbedo: 0.85,
   exposure: 1.2,
 };
-export const FOAM_CELL = [3.0, 0.75];  // m along and across the wind, of the foam's streaks (foam_detail.py)
+export const FOAM_CELL = [6.0, 1.2];  // m along and across the wind, of the foam's streaks (foam_detail.py)
 export const FOAM_LATTICE = 256;  // cells per period of the streak lattice
 const MIN_SLOPE_VARIANCE = 2e-4;
 const GRAVITY = 9.81;

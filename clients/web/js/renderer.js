@@ -5,6 +5,7 @@ import { foamLattice, OPTICS } from './optics.js';
 import { BACKGROUND_FRAGMENT, BACKGROUND_VERTEX, MAX_CASCADES, OCEAN_FRAGMENT, OCEAN_VERTEX } from './shaders/ocean.js';
 import { skyMap, sunDirection, sunIrradiance } from './sky.js';
 import { floats, slopeMoments } from './tiles.js';
+import { tilingOrigin } from './tiling.js';
 
 // Texture arrays (one layer per cascade, every mip level) and what each holds of a tile.
 const TEXTURES = {
@@ -212,6 +213,7 @@ export class Renderer {
     const shown = water.shown.slice(0, MAX_CASCADES);
     const offsets = shown.flatMap((c) => [mod(view.position[0], water.patches[c]), mod(view.position[1], water.patches[c])]);
     gl.uniform1i(at('uCascadeCount'), shown.length);
+    gl.uniform2fv(at('uTilingOrigin'), tilingOrigin(view.position[0], view.position[1], water.patches[shown[0]]));
     gl.uniform1fv(at('uLayer'), pad(shown, 1));
     gl.uniform1fv(at('uPatch'), pad(shown.map((c) => water.patches[c]), 1));
     gl.uniform2fv(at('uOffset'), pad(offsets, 2));

@@ -1,6 +1,8 @@
 // One time step's tiles per cascade, as the service sends them (float16 or float32, [iy][ix][k]),
 // and what the CPU needs of them: height bounds, horizontal reach, the height under the eye and
 // each cascade's mean-square slopes.
+import { TILING_GAIN } from './tiling.js';
+
 const HALF = (() => {
   const table = new Float32Array(65536);
   for (let h = 0; h < 65536; h++) {
@@ -40,10 +42,12 @@ export function finite(tile) {
   return true;
 }
 
-// {lower, upper, reach} of the displacement tiles of the cascades drawn.
+// {lower, upper, reach} of the displacement tiles of the cascades drawn, the coarsest (first) widened by
+// what its blended reads can reach (tiling.js).
 export function bounds(displacements) {
   let [lower, upper, reach] = [0, 0, 0];
-  for (const tile of displacements) {
+  displacements.forEach((tile, index) => {
+    const gain = index === 0 ? TILING_GAIN : 1;
     let [lo, hi, far] = [Infinity, -Infinity, 0];
     for (let i = 0; i < tile.data.length; i += 3) {
       const h = valueAt(tile, i + 2);
@@ -51,10 +55,10 @@ export function bounds(displacements) {
       hi = Math.max(hi, h);
       far = Math.max(far, Math.abs(valueAt(tile, i)), Math.abs(valueAt(tile, i + 1)));
     }
-    lower += lo;
-    upper += hi;
-    reach += far;
-  }
+    lower += gain * lo;
+    upper += gain * hi;
+    reach += gain * far;
+  });
   return { lower: Math.min(lower, 0), upper: Math.max(upper, 0), reach };
 }
 

@@ -3,6 +3,7 @@
 import { resolvable } from './cascades.js';
 import { roughnessFloor, windFor } from './optics.js';
 import { bounds, finite, sample, slopeVariance } from './tiles.js';
+import { tilingOrigin, tilingReads } from './tiling.js';
 
 export const DRAWN_CHANNELS = ['displacement', 'normal', 'foam'];
 
@@ -42,12 +43,21 @@ export class Water {
   figures(shown, position) {
     const drawn = shown.filter((c) => this.complete(c));
     const displacements = drawn.map((c) => this.tiles[c].displacement);
-    const underEye = drawn.reduce((sum, c) => sum + sample(this.tiles[c].displacement, this.patches[c], position[0], position[1], 2), 0);
+    const underEye = drawn.reduce((sum, c) => sum + this.heightAt(c, position), 0);
     const dropped = this.cascades.map((c) => c.index).filter((c) => !drawn.includes(c))
       .reduce((sum, c) => [sum[0] + this.variances[c][0], sum[1] + this.variances[c][1]], [0, 0]);
     const floor = roughnessFloor(drawn.map((c) => this.variances[c]), dropped, this.windSpeed, this.windDirection);
     return { shown: drawn, patches: this.patches, bounds: bounds(displacements), underEye, variances: this.variances, floor, depth: this.depth,
       windDirection: this.windDirection };
+  }
+
+  // Cascade c's height under world (x, y); the coarsest cascade's blended reads as the shaders make them.
+  heightAt(c, [x, y]) {
+    const [tile, patch] = [this.tiles[c].displacement, this.patches[c]];
+    if (c !== 0) return sample(tile, patch, x, y, 2);
+    const reads = tilingReads(0, 0, tilingOrigin(x, y, patch), patch);
+    const sum = reads.reduce((total, { weight, shift }) => total + weight * sample(tile, patch, x + shift[0], y + shift[1], 2), 0);
+    return sum / Math.hypot(...reads.map((r) => r.weight));
   }
 
   setVariance(cascade, normalTile) {

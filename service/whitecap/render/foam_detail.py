@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-FOAM_CELL = (3.0, 0.75)  # m, the lattice's spacing along and across the wind
+FOAM_CELL = (6.0, 1.2)  # m, the lattice's spacing along and across the wind
 FOAM_LATTICE = 256  # cells per period along each axis
 FOAM_SOFTNESS = 0.12  # width of a streak's edge, in noise units
 # the noise's distribution, symmetric about 1/2: the quantiles NOISE_QUANTILES at the levels NOISE_LEVELS

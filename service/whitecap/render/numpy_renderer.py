@@ -1,7 +1,8 @@
 """The offscreen renderer in NumPy: the viewer's pipeline on the CPU. Vertex stage: projected grid,
-displacement from the tiles, waterline clamp; raster; fragment stage: normals and foam from the tiles
-at each pixel's undisplaced position, then the paper's lighting. What no triangle covers is sky above
-the horizon and, below it, the sea beyond the far plane lit by the BRDF alone."""
+displacement from the tiles filtered to each grid cell, waterline clamp; raster; fragment stage: slope
+moments and foam coverage from the tiles' mip levels at each pixel's undisplaced position and
+footprint, then the paper's lighting. What no triangle covers is sky above the horizon and, below it,
+the sea beyond the far plane lit by the BRDF alone, with every cascade's variance in it."""
 
 from dataclasses import dataclass, replace
 from typing import ClassVar
@@ -88,8 +89,8 @@ def grid_coordinates(width: int, height: int) -> tuple[np.ndarray, np.ndarray, n
 
 def displace(scene: Scene, base: np.ndarray, offset: np.ndarray) -> np.ndarray:
     moved = base.copy()
-    for cascade in scene.cascades:
-        moved += cascade.sample("displacement", base[:, 0] + offset[0], base[:, 1] + offset[1])
+    for index in range(len(scene.cascades)):
+        moved += scene.read(index, "displacement", base, offset)
     return moved
 
 
@@ -100,9 +101,9 @@ def displace_filtered(scene: Scene, base: np.ndarray, offset: np.ndarray, eye: n
     distance = np.linalg.norm(to_eye, axis=1)
     view_z = to_eye[:, 2] / np.maximum(distance, 1e-9)
     moved = base.copy()
-    for cascade in scene.cascades:
+    for index, cascade in enumerate(scene.cascades):
         lod = footprint_lod(distance, view_z, cell_angle, cascade.texel, VERTEX_STRETCH)
-        moved += cascade.sample_lod("displacement", base[:, 0] + offset[0], base[:, 1] + offset[1], lod)
+        moved += scene.read(index, "displacement", base, offset, lod)
     return moved
 
 
@@ -141,17 +142,16 @@ def fragment_surface(scene: Scene, base: np.ndarray, displaced: np.ndarray, eye:
                      offset: np.ndarray, pixel_angle: float) -> Surface:
     """Slope moments and foam coverage of every cascade, read at each pixel's undisplaced position and
     footprint, and the foam's streaks below the tile's texel."""
-    x, y = base[:, 0] + offset[0], base[:, 1] + offset[1]
     to_eye = eye - displaced
     distance = np.linalg.norm(to_eye, axis=1)
     view = to_eye / distance[:, None]
     slope, variance, foam = np.zeros((len(base), 2)), np.zeros((len(base), 2)), np.zeros(len(base))
-    for cascade in scene.cascades:
+    for index, cascade in enumerate(scene.cascades):
         lod = footprint_lod(distance, view[:, 2], pixel_angle, cascade.texel, PIXEL_STRETCH)
-        moments = cascade.sample_lod("moments", x, y, lod)
+        moments = scene.read(index, "moments", base, offset, lod)
         slope += moments[:, :2]
         variance += np.maximum(moments[:, 2:] - moments[:, :2] ** 2, 0.0)
-        foam += cascade.sample_lod("foam", x, y, lod)
+        foam += scene.read(index, "foam", base, offset, lod)
     detail = foam_detail(base[:, :2], lattice_offset(offset, scene.wind_direction), scene.wind_direction)
     footprint = distance * pixel_angle / np.sqrt(np.maximum(np.abs(view[:, 2]), 1e-3))
     return Surface(slope, variance, view, displaced[:, 2], foam_cover(foam, detail, footprint))

@@ -11,9 +11,11 @@ from whitecap.ocean import Ocean, bilinear
 from whitecap.render.lighting import slope_moments, tile_slope_variance
 from whitecap.render.mips import pyramid, sample_tile
 from whitecap.render.projgrid import Bounds
+from whitecap.render.tiling import TILING_GAIN, blend_gaussian, blend_mean, blend_moments, tiling_origin, tiling_reads
 from whitecap.sea.constants import GRAVITY
 
 CHANNELS = ("displacement", "normal", "foam")
+BLENDS = {"displacement": blend_gaussian, "moments": blend_moments, "foam": blend_mean}
 PM_HS_PER_U2 = 0.21 / GRAVITY  # fully developed Pierson-Moskowitz: Hs = 0.21 U^2 / g
 
 
@@ -51,11 +53,29 @@ class Scene:
     hs: float  # m
 
     def bounds(self) -> Bounds:
-        """Heights and horizontal reach of this frame: sums of each cascade's extremes."""
-        lower = sum(float(c.displacement[..., 2].min()) for c in self.cascades)
-        upper = sum(float(c.displacement[..., 2].max()) for c in self.cascades)
-        reach = sum(float(np.abs(c.displacement[..., :2]).max()) for c in self.cascades)
+        """Heights and horizontal reach of this frame: sums of each cascade's extremes (the coarsest's
+        widened by what its blended reads can reach)."""
+        gains = [TILING_GAIN] + [1.0] * (len(self.cascades) - 1)
+        lower = sum(g * float(c.displacement[..., 2].min()) for g, c in zip(gains, self.cascades))
+        upper = sum(g * float(c.displacement[..., 2].max()) for g, c in zip(gains, self.cascades))
+        reach = sum(g * float(np.abs(c.displacement[..., :2]).max()) for g, c in zip(gains, self.cascades))
         return Bounds(min(lower, 0.0), max(upper, 0.0), reach)
+
+    def read(self, index: int, name: str, base: np.ndarray, offset: np.ndarray, lod: np.ndarray | None = None
+             ) -> np.ndarray:
+        """Cascade `index`'s channel (displacement, moments or foam) at render-space points base (n, 2+) of
+        the render space whose origin is at world `offset`, at level 0 or trilinearly at `lod`; the
+        coarsest cascade (index 0) blends three translated reads so that it never repeats."""
+        cascade = self.cascades[index]
+        level = np.zeros(len(base)) if lod is None else lod
+
+        def at(shift: np.ndarray) -> np.ndarray:
+            return cascade.sample_lod(name, base[:, 0] + offset[0] + shift[..., 0], base[:, 1] + offset[1] + shift[..., 1], level)
+
+        if index != 0:
+            return at(np.zeros(2))
+        weights, shifts = tiling_reads(base[:, :2], tiling_origin(offset, cascade.patch), cascade.patch)
+        return BLENDS[name](weights, [at(shift) for shift in shifts])
 
     def slope_variance(self) -> np.ndarray:
         """(cascades, 2) mean-square slopes in x and y."""

@@ -2,7 +2,18 @@
 // I = (1 - W) (F L_sky + (1 - F) L_sea + I_sun) + W L_foam, W the pixel's whitecap coverage, and the sky.
 import { FOAM_CELL, FOAM_LATTICE } from '../optics.js';
 
-export const LIGHTING = `
+// The integer hash of the foam streaks' and the tiling's lattices (foam_detail.py's lattice_hash).
+export const HASH = `
+uint latticeHash(uint i, uint j) {
+  uint h = (i * 0x8DA6B343u) ^ (j * 0xD8163841u);
+  h ^= h >> 13u;
+  h *= 0x85EBCA6Bu;
+  h ^= h >> 16u;
+  return h;
+}
+`;
+
+export const LIGHTING = `${HASH}
 const float PI = 3.14159265358979;
 const float WATER_R0 = 0.02;
 const float WATER_IOR = 1.333;
@@ -144,14 +155,6 @@ const int NOISE_TABLE = 14;
 const float NOISE_LEVELS[NOISE_TABLE] = float[](0.0, 0.002, 0.005, 0.01, 0.02, 0.035, 0.05, 0.075, 0.1, 0.15, 0.2, 0.3, 0.4, 0.5);
 const float NOISE_QUANTILES[NOISE_TABLE] = float[](0.0, 0.0298, 0.047, 0.066, 0.0933, 0.1234, 0.1474, 0.1805, 0.2085,
                                                    0.2569, 0.2985, 0.3716, 0.4372, 0.5);
-
-uint latticeHash(uint i, uint j) {
-  uint h = (i * 0x8DA6B343u) ^ (j * 0xD8163841u);
-  h ^= h >> 13u;
-  h *= 0x85EBCA6Bu;
-  h ^= h >> 16u;
-  return h;
-}
 
 float valueNoise(vec2 q) {
   vec2 i = floor(q);

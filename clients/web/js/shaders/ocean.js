@@ -1,6 +1,7 @@
 // The projected grid's vertex stage (paper steps 4-6 and the waterline clamp) and the water's fragment
 // stage (steps 8-10). MAX_CASCADES matches whitecap's OceanSettings.cascades limit.
-import { LIGHTING } from './lighting.js';
+import { TILING_CELL, TILING_LATTICE } from '../tiling.js';
+import { HASH, LIGHTING } from './lighting.js';
 
 export const MAX_CASCADES = 4;
 
@@ -16,6 +17,24 @@ const float PIXEL_STRETCH = 0.5;     // the geometric mean of the two for the pi
 vec3 tileCoordinate(vec2 base, int c) {
   return vec3((base + uOffset[c]) / uPatch[c] + 0.5 / uTexels, uLayer[c]);
 }
+uniform vec2 uTilingOrigin;          // the origin in tiling lattice cells, modulo the lattice
+const float TILING_CELL = ${TILING_CELL.toFixed(6)};
+const float TILING_LATTICE = ${TILING_LATTICE.toFixed(1)};
+
+// The coarsest cascade's three blended reads (tiling.py): weights and translations at base.
+void tilingReads(vec2 base, out vec3 w, out vec2 shifts[3]) {
+  vec2 cells = base / (TILING_CELL * uPatch[0]) + uTilingOrigin;
+  vec2 corner = floor(cells);
+  vec2 f = cells - corner;
+  vec2 steps[3] = vec2[](vec2(0.0), f.x > f.y ? vec2(1.0, 0.0) : vec2(0.0, 1.0), vec2(1.0));
+  w = vec3(1.0 - max(f.x, f.y), abs(f.x - f.y), min(f.x, f.y));
+  for (int k = 0; k < 3; k++) {
+    uvec2 v = uvec2(mod(corner + steps[k], TILING_LATTICE));
+    uint i = v.x + uint(TILING_LATTICE);
+    shifts[k] = uPatch[0] * vec2(float(latticeHash(v.x, v.y)), float(latticeHash(i, v.y))) / 4294967296.0;
+  }
+}
+
 // log2 of distance * angle / |view_z|^stretch in texels (lighting.py's footprint_lod).
 float footprintLod(float distance, float viewZ, float angle, float texel, float stretch) {
   float footprint = distance * angle / pow(max(abs(viewZ), 1e-3), stretch);
@@ -25,7 +44,9 @@ float footprintLod(float distance, float viewZ, float angle, float texel, float 
 
 export const OCEAN_VERTEX = `#version 300 es
 precision highp float;
+precision highp int;
 precision highp sampler2DArray;
+${HASH}
 ${CASCADES}
 in vec2 aGrid;
 uniform vec4 uCorners[4];            // homogeneous base-plane corners of the unit square
@@ -48,7 +69,16 @@ void main() {
   for (int c = 0; c < MAX_CASCADES; c++) {
     if (c >= uCascadeCount) break;
     float lod = footprintLod(distance, toEye.z / max(distance, 1e-9), uCellAngle, uPatch[c] / uTexels, VERTEX_STRETCH);
-    p += textureLod(uDisplacement, tileCoordinate(base.xy, c), lod).xyz;
+    if (c > 0) {
+      p += textureLod(uDisplacement, tileCoordinate(base.xy, c), lod).xyz;
+      continue;
+    }
+    vec3 w;
+    vec2 shifts[3];
+    tilingReads(base.xy, w, shifts);
+    vec3 sum = vec3(0.0);
+    for (int k = 0; k < 3; k++) sum += w[k] * textureLod(uDisplacement, tileCoordinate(base.xy + shifts[k], 0), lod).xyz;
+    p += sum / length(w);
   }
   float clamped = uEyeZ >= uUnderEye ? min(p.z, uEyeZ - uRSafe) : max(p.z, uEyeZ + uRSafe);
   float near = clamp(1.0 - (length(base.xy) - 2.0 * uRSafe) / (6.0 * uRSafe), 0.0, 1.0);
@@ -63,8 +93,8 @@ export const OCEAN_FRAGMENT = `#version 300 es
 precision highp float;
 precision highp int;
 precision highp sampler2DArray;
-${CASCADES}
 ${LIGHTING}
+${CASCADES}
 in vec2 vBase;
 in vec3 vPosition;
 uniform sampler2DArray uMoments;     // slope x, y and their squares, with mip levels
@@ -87,12 +117,30 @@ void main() {
   float foam = 0.0;
   for (int c = 0; c < MAX_CASCADES; c++) {
     if (c >= uCascadeCount) break;
-    vec3 at = tileCoordinate(vBase, c);
     float lod = footprintLod(distance, v.z, uPixelAngle, uPatch[c] / uTexels, PIXEL_STRETCH);
-    vec4 m = textureLod(uMoments, at, lod);
-    slope += m.xy;
-    sigma2 += max(m.zw - m.xy * m.xy, 0.0);
-    foam += textureLod(uFoam, at, lod).r;
+    if (c > 0) {
+      vec3 at = tileCoordinate(vBase, c);
+      vec4 m = textureLod(uMoments, at, lod);
+      slope += m.xy;
+      sigma2 += max(m.zw - m.xy * m.xy, 0.0);
+      foam += textureLod(uFoam, at, lod).r;
+      continue;
+    }
+    // the coarsest cascade: mean slopes blended keeping the variance, variances by w^2, foam by w
+    vec3 w;
+    vec2 shifts[3];
+    tilingReads(vBase, w, shifts);
+    vec2 mean = vec2(0.0);
+    vec2 variance = vec2(0.0);
+    for (int k = 0; k < 3; k++) {
+      vec3 at = tileCoordinate(vBase + shifts[k], 0);
+      vec4 m = textureLod(uMoments, at, lod);
+      mean += w[k] * m.xy;
+      variance += w[k] * w[k] * max(m.zw - m.xy * m.xy, 0.0);
+      foam += w[k] * textureLod(uFoam, at, lod).r;
+    }
+    slope += mean / length(w);
+    sigma2 += variance / dot(w, w);
   }
   vec3 n = normalize(vec3(-slope, 1.0));
   float footprint = distance * uPixelAngle / sqrt(max(abs(v.z), 1e-3));
