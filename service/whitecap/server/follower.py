@@ -182,7 +182,8 @@ class Follower:
 
     async def _apply_sea(self, version: int, sea: SeaState, config_id: str) -> None:
         if self.leader_sea_version is not None and version <= self.leader_sea_version:
-            return  # an old notice
+            await self._drop_building()  # an old notice (the snapshot had it), and its oceans built twice
+            return
         self.leader_sea_version, self.leader_config_id = version, config_id
         ours = version + self.base
         if ours > self.service.sim.sea_version:
