@@ -16,7 +16,7 @@ from whitecap.render import Camera, Sun, View  # noqa: E402
 from whitecap.render.numpy_renderer import NumpyRenderer  # noqa: E402
 from whitecap.render.scene import scene_from_ocean  # noqa: E402
 
-PICTURES = ("b8_50m_sun_behind", "b5_50m_low_sun", "b8_5km")
+PICTURES = ("b8_50m_sun_behind", "b5_50m_low_sun", "b5_5km")
 
 
 def main() -> int:
