@@ -53,6 +53,15 @@ def strategies(info) -> tuple[str, ...]:
 DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in strategies(d)]
 
 
+@pytest.fixture(params=[d.index for d in DEVICES] or [None], ids=[d.index for d in DEVICES] or ["no-device"])
+def each_device(request: pytest.FixtureRequest) -> str:
+    """A device index with its default FFT strategy: for the physics over the engine (foam coverage),
+    whose kernels the `device` tests check strategy by strategy."""
+    if request.param is None:
+        pytest.fail("no OpenCL device with fp64 found: install pocl-binary-distribution")
+    return request.param
+
+
 @pytest.fixture(params=DEVICE_STRATEGIES or [None],
                 ids=[f"{d}-{s}" for d, s in DEVICE_STRATEGIES] or ["no-device"])
 def device(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
