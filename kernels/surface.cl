@@ -3,11 +3,7 @@
    Outputs are float32, or float16 rounded to nearest even (numpy's astype) when as_half. */
 #include "complex.h"
 
-#define WC_HEIGHT 1
-#define WC_DISPLACEMENT 2
-#define WC_NORMAL 4
-#define WC_JACOBIAN 8
-#define WC_FOAM 16
+/* WC_HEIGHT, WC_DISPLACEMENT, WC_NORMAL, WC_JACOBIAN, WC_FOAM: the output bits, from whitecap.schema (-D). */
 
 /* out[i + l] = lane l. */
 inline void store1(__global float* out, int i, real v, int as_half) {

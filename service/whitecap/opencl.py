@@ -17,9 +17,8 @@ from whitecap.fields import PAIRS, Packing, required_fields
 from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan
 from whitecap.runtime import PROGRAM_SOURCES, DeviceInfo, Runtime, choose_device
+from whitecap.schema import CHANNELS, OUTPUT_BITS, OUTPUTS, kernel_defines
 
-OUTPUT_BITS = {"height": 1, "displacement": 2, "normal": 4, "jacobian": 8, "foam": 16}
-CHANNELS = {"height": 1, "displacement": 3, "normal": 3, "jacobian": 1, "foam": 1}
 WORK_GROUP = 256
 LANES = 8  # lines per work-item of the lanes strategy: float8, a 32-byte AVX register
 STRATEGIES = ("groups", "lanes")
@@ -99,7 +98,7 @@ class OpenCLBackend:
         lanes = self.lanes = LANES if self.strategy == "lanes" else 1
         self.program = rt.program(PROGRAM_SOURCES[self.strategy], {
             "WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_LANES": lanes, "WC_WG": wg, "WC_BPW": n // (4 * wg),
-            "WC_COLUMNS": self.column_batch})
+            "WC_COLUMNS": self.column_batch, **kernel_defines()})
         if self.strategy == "lanes":
             self.first_pass, self.second_pass = (self.program.inverse_fft_columns_evolved_lanes,
                                                  self.program.inverse_fft_rows_lanes)
@@ -229,7 +228,7 @@ class OpenCLBackend:
         self.runtime.record("surface", self.assemble(
             self.runtime.queue, (n // self.lanes, n), None, self.planes_g, slots_g, *self._surface_args(cascade),
             np.int32(bits), np.int32(half), self.foam_range, mix4, self.strain_g, *self.history_g,
-            *(out[name] for name in ("height", "displacement", "normal", "jacobian", "foam")),
+            *(out[name] for name in OUTPUTS),
         ))
         self.launches += 1
 

@@ -6,9 +6,9 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from whitecap.errors import WhitecapError
+from whitecap.schema import OUTPUTS
 
-OUTPUTS = ("height", "displacement", "normal", "jacobian", "foam")
-Output = Literal["height", "displacement", "normal", "jacobian", "foam"]
+Output = Literal[OUTPUTS]  # type: ignore[valid-type]
 NormalsMethod = Literal["spectral", "finite-difference"]
 
 # Successive cascade patches shrink by this irrational ratio, so their tilings never line up.

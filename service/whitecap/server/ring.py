@@ -14,7 +14,7 @@ from multiprocessing import shared_memory
 
 import numpy as np
 
-from whitecap.opencl import CHANNELS
+from whitecap.schema import CHANNELS
 
 MAGIC = b"WHITECAP"
 VERSION = 1

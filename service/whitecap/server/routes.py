@@ -10,7 +10,7 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, StrictBool
 
 from whitecap.errors import WhitecapError
-from whitecap.opencl import CHANNELS
+from whitecap.schema import CHANNELS
 from whitecap.sea import SeaState
 from whitecap.server import query, tiles
 from whitecap.server.errors import with_prefix

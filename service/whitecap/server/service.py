@@ -9,7 +9,7 @@ from contextlib import asynccontextmanager
 from whitecap.config import OceanConfig
 from whitecap.errors import WhitecapError
 from whitecap.ocean import Ocean
-from whitecap.opencl import CHANNELS
+from whitecap.schema import CHANNELS, published
 from whitecap.runtime import list_devices
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
@@ -140,6 +140,7 @@ class Service:
             "cascades": [{"index": c.index, "patch": c.patch, "size": c.size, "spacing": c.spacing,
                           "band": list(c.band)} for c in ocean.plan.cascades],
             "channels": dict(CHANNELS),
+            "outputs": published(),
             "limits": self.limits.model_dump(),
             "auth": self.options.token is not None,
             "shm": None if self.ring is None else {

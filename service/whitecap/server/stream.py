@@ -11,7 +11,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from whitecap.opencl import CHANNELS
+from whitecap.schema import CHANNELS
 from whitecap.server.simulation import SimFrame
 from whitecap.server.tiles import NUMPY, Region, cut
 from whitecap.settings import OUTPUTS, Output
