@@ -1,6 +1,6 @@
 """The NumPy offscreen renderer: a glint towards the sun's mirror direction, a calm sea that mirrors the
-sky, foam that whitens the folds (J < 0) over the fraction its coverage says, finite pictures far from
-the origin."""
+sky, foam that whitens the sea over the fraction its coverage says, finite pictures far from the
+origin."""
 
 import dataclasses
 import math
@@ -82,29 +82,25 @@ def test_a_calm_sea_mirrors_the_sky(device, tmp_path):
     assert np.median(np.abs(reflected - fresnel * sky) / reflected) < 0.35
 
 
-def test_foam_brightens_the_folds(device, tmp_path):
+def test_foam_whitens_the_sea_where_its_coverage_says(device, tmp_path):
     sea = SeaState(spectrum="phillips", wind_speed=20.0)
     foamy = scene(device, sea, t=30.0, chop=3.0, patch=200.0)
-    with Ocean(sea, device=device, size=128, patch=200.0, chop=3.0) as twin:
-        jacobian = twin.frame(30.0, ("jacobian",)).cascade(0)["jacobian"]
-    iy, ix = np.unravel_index(np.argmin(jacobian), jacobian.shape)
-    above_fold = (ix * 200.0 / 128, iy * 200.0 / 128, 12.0)  # looking down on the deepest fold
-    view = View(Camera(above_fold, yaw=150.0, pitch=-89.0), WIDTH, HEIGHT, Sun(40.0, 0.0))
+    # the coverage as the renderer reads it (the coarsest cascade's blended reads), to look down on its peak
+    points = np.stack(np.meshgrid(np.arange(0.0, 200.0), np.arange(0.0, 200.0)), axis=-1).reshape(-1, 2)
+    peak = points[np.argmax(foamy.read(0, "surface", points, np.zeros(2))[:, 4])]
+    view = View(Camera((*peak, 12.0), yaw=150.0, pitch=-89.0), WIDTH, HEIGHT, Sun(40.0, 0.0))
     bare = dataclasses.replace(foamy, cascades=tuple(dataclasses.replace(c, foam=np.zeros_like(c.foam))
                                                       for c in foamy.cascades))
     with_foam, without = NumpyRenderer().layers(foamy, view), NumpyRenderer().layers(bare, view)
     save(with_foam.image, tmp_path, "offscreen_foam.png")
     water = with_foam.water
-    x, y = with_foam.world[water][:, 0], with_foam.world[water][:, 1]
-    from whitecap.ocean import bilinear
-
-    folded = bilinear(jacobian, 200.0, x, y) < 0.0
-    assert folded.sum() > 10, "the test sea must fold somewhere in view"
+    coverage = foamy.read(0, "surface", with_foam.world[water] - peak, peak)[:, 4]
     gain = luminance(with_foam.radiance[water]) - luminance(without.radiance[water])
-    # white over the fraction of each texel its coverage says: most folded pixels, and strongly on average
-    covered = bilinear(foamy.cascades[0].foam, 200.0, x[folded], y[folded]).mean()
-    assert (gain[folded] > 1e-3).mean() > 0.8 * covered and np.mean(gain[folded]) > 0.05
-    sparse = bilinear(foamy.cascades[0].foam, 200.0, x, y) < 0.01  # foam there covers under 1 %
+    # white over the fraction of each texel its coverage says: most dense pixels, strongly on average
+    dense = coverage > 0.5
+    assert dense.sum() > 10, "the test sea must hold dense foam in view"
+    assert (gain[dense] > 1e-3).mean() > 0.8 * coverage[dense].mean() and np.mean(gain[dense]) > 0.05
+    sparse = coverage < 0.01  # foam there covers under 1 %
     assert sparse.sum() > 100 and (np.abs(gain[sparse]) > 1e-3).mean() < 0.1
 
 

@@ -46,9 +46,9 @@ class NumpyRenderer:
         slopes = scene.slope_variance()
         floor = roughness_floor(slopes, np.zeros(2), scene.wind_speed, scene.wind_direction)
         directions = pixel_directions(grid, camera.eye, view.width, view.height)
-        radiance = background(directions, sun, sky, floor, slopes.sum(axis=0), view, scene.depth)
         water = np.zeros((view.height, view.width), bool)
         world = np.full((view.height, view.width, 2), np.nan)
+        radiance = np.empty((view.height, view.width, 3))
         if grid.corners is not None:
             pixel_angle = 2.0 * np.tan(np.radians(camera.fov) / 2.0) / view.height
             water, base, displaced = surface_pixels(scene, grid, camera, view.width, view.height, pixel_angle)
@@ -56,6 +56,7 @@ class NumpyRenderer:
             world[water] = base[:, :2] + offset
             surface = fragment_surface(scene, base, displaced, camera.eye, offset, pixel_angle)
             radiance[water] = shade_water(surface, sun, sky, floor, view.optics, scene.depth)
+        radiance[~water] = background(directions[~water], sun, sky, floor, slopes.sum(axis=0), view, scene.depth)
         return Layers(tonemap(radiance, view.optics.exposure), radiance, water, world, directions)
 
 
@@ -68,7 +69,8 @@ def pixel_directions(grid: Grid, eye: np.ndarray, width: int, height: int) -> np
 
 def background(directions: np.ndarray, sun: np.ndarray, sky: tuple[np.ndarray, ...], floor: np.ndarray,
                variance: np.ndarray, view: View, depth: float | None) -> np.ndarray:
-    """The sky, and the sea past the grid: every cascade's variance in the BRDF, as their coarsest levels give."""
+    """The sky along directions (n, 3), and the sea past the grid: every cascade's variance in the BRDF, as
+    their coarsest levels give."""
     up = directions[..., 2] >= 0.0
     radiance = np.empty(directions.shape)
     radiance[up] = sky_radiance(directions[up], sun) + sun_disc(directions[up], sun)
@@ -140,18 +142,19 @@ def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int, pi
 
 def fragment_surface(scene: Scene, base: np.ndarray, displaced: np.ndarray, eye: np.ndarray,
                      offset: np.ndarray, pixel_angle: float) -> Surface:
-    """Slope moments and foam coverage of every cascade, read at each pixel's undisplaced position and
-    footprint, and the foam's streaks below the tile's texel."""
+    """Slope moments of every cascade and the foam coverage (carried by the coarsest), read at each pixel's
+    undisplaced position and footprint, and the foam's streaks below the tile's texel."""
     to_eye = eye - displaced
     distance = np.linalg.norm(to_eye, axis=1)
     view = to_eye / distance[:, None]
-    slope, variance, foam = np.zeros((len(base), 2)), np.zeros((len(base), 2)), np.zeros(len(base))
+    slope, variance = np.zeros((len(base), 2)), np.zeros((len(base), 2))
     for index, cascade in enumerate(scene.cascades):
         lod = footprint_lod(distance, view[:, 2], pixel_angle, cascade.texel, PIXEL_STRETCH)
-        moments = scene.read(index, "moments", base, offset, lod)
-        slope += moments[:, :2]
-        variance += np.maximum(moments[:, 2:] - moments[:, :2] ** 2, 0.0)
-        foam += scene.read(index, "foam", base, offset, lod)
+        read = scene.read(index, "surface", base, offset, lod)
+        slope += read[:, :2]
+        variance += np.maximum(read[:, 2:4] - read[:, :2] ** 2, 0.0)
+        if index == 0:  # the foam coverage of the whole surface is carried by the coarsest cascade's tile
+            foam = read[:, 4]
     detail = foam_detail(base[:, :2], lattice_offset(offset, scene.wind_direction), scene.wind_direction)
     footprint = distance * pixel_angle / np.sqrt(np.maximum(np.abs(view[:, 2]), 1e-3))
     return Surface(slope, variance, view, displaced[:, 2], foam_cover(foam, detail, footprint))

@@ -11,11 +11,11 @@ from whitecap.ocean import Ocean, bilinear
 from whitecap.render.lighting import slope_moments, tile_slope_variance
 from whitecap.render.mips import pyramid, sample_tile
 from whitecap.render.projgrid import Bounds
-from whitecap.render.tiling import TILING_GAIN, blend_gaussian, blend_mean, blend_moments, tiling_origin, tiling_reads
+from whitecap.render.tiling import TILING_GAIN, blend_gaussian, blend_surface, tiling_origin, tiling_reads
 from whitecap.sea.constants import GRAVITY
 
 CHANNELS = ("displacement", "normal", "foam")
-BLENDS = {"displacement": blend_gaussian, "moments": blend_moments, "foam": blend_mean}
+BLENDS = {"displacement": blend_gaussian, "surface": blend_surface}
 PM_HS_PER_U2 = 0.21 / GRAVITY  # fully developed Pierson-Moskowitz: Hs = 0.21 U^2 / g
 
 
@@ -35,9 +35,10 @@ class CascadeTiles:
 
     @cached_property
     def levels(self) -> dict[str, tuple[np.ndarray, ...]]:
-        """Mip pyramids of what renderers filter: displacement, slope moments, foam."""
-        return {"displacement": pyramid(self.displacement), "moments": pyramid(slope_moments(self.normal)),
-                "foam": pyramid(self.foam)}
+        """Mip pyramids of what renderers filter: the displacement for the vertices, and for the pixels the
+        "surface": slope moments (4) and foam coverage (1), one read for both."""
+        surface = np.concatenate([slope_moments(self.normal), self.foam[..., None]], axis=-1)
+        return {"displacement": pyramid(self.displacement), "surface": pyramid(surface)}
 
     def sample_lod(self, name: str, x: np.ndarray, y: np.ndarray, lod: np.ndarray) -> np.ndarray:
         return sample_tile(self.levels[name], self.patch, x, y, lod)
@@ -63,7 +64,7 @@ class Scene:
 
     def read(self, index: int, name: str, base: np.ndarray, offset: np.ndarray, lod: np.ndarray | None = None
              ) -> np.ndarray:
-        """Cascade `index`'s channel (displacement, moments or foam) at render-space points base (n, 2+) of
+        """Cascade `index`'s displacement or surface (see `levels`) at render-space points base (n, 2+) of
         the render space whose origin is at world `offset`, at level 0 or trilinearly at `lod`; the
         coarsest cascade (index 0) blends three translated reads so that it never repeats."""
         cascade = self.cascades[index]

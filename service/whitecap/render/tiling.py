@@ -56,4 +56,10 @@ def blend_moments(weights: np.ndarray, reads: list[np.ndarray]) -> np.ndarray:
 
 
 def blend_mean(weights: np.ndarray, reads: list[np.ndarray]) -> np.ndarray:
-    return sum(w * r for w, r in zip(weights, reads))
+    return sum(w[:, None] * r for w, r in zip(weights, reads))
+
+
+def blend_surface(weights: np.ndarray, reads: list[np.ndarray]) -> np.ndarray:
+    """What the pixels read, (n, 5): slope moments, then foam coverage."""
+    moments = blend_moments(weights, [r[:, :4] for r in reads])
+    return np.concatenate([moments, blend_mean(weights, [r[:, 4:] for r in reads])], axis=1)

@@ -123,10 +123,10 @@ void main() {
       vec4 m = textureLod(uMoments, at, lod);
       slope += m.xy;
       sigma2 += max(m.zw - m.xy * m.xy, 0.0);
-      foam += textureLod(uFoam, at, lod).r;
       continue;
     }
-    // the coarsest cascade: mean slopes blended keeping the variance, variances by w^2, foam by w
+    // the coarsest cascade: mean slopes blended keeping the variance, variances by w^2, and the foam
+    // (whose coverage of the whole surface its tile alone carries) by w
     vec3 w;
     vec2 shifts[3];
     tilingReads(vBase, w, shifts);
