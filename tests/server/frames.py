@@ -24,9 +24,11 @@ def frame_t(message: bytes) -> float:
     return FRAME_T.unpack_from(message, 16)[0]
 
 
-def wait_for(condition: Callable[[], bool], seconds: float, what: str) -> float:
-    """Seconds until condition() holds, asking it again at once each time; fails after the deadline."""
+def wait_for(condition: Callable[[], bool], seconds: float, what: str,
+             state: Callable[[], object] = lambda: None) -> float:
+    """Seconds until condition() holds, asking it again at once each time; fails after the deadline,
+    saying what state() shows then."""
     start = time.monotonic()
     while not condition():
-        assert time.monotonic() - start < seconds, f"{what} within {seconds:g} s"
+        assert time.monotonic() - start < seconds, f"{what} within {seconds:g} s: {state()}"
     return time.monotonic() - start

@@ -66,8 +66,12 @@ def read(service: ServiceProcess, path: str) -> dict:
     return httpx.get(service.url + path).json()
 
 
+def follow_state(service: ServiceProcess) -> dict:
+    return read(service, "/v1/health")["follow"]
+
+
 def following(service: ServiceProcess, connections: int = 1) -> bool:
-    follow = read(service, "/v1/health")["follow"]
+    follow = follow_state(service)
     return follow["state"] == "following" and follow["connections"] >= connections
 
 
@@ -90,11 +94,11 @@ def tiles_of(service: ServiceProcess, t: float | None) -> list[tuple[bytes, str 
 
 def test_a_sea_change_reaches_every_follower_which_then_serves_the_same_tiles(displays):
     for follower in displays.followers:
-        wait_for(lambda: following(follower), START_SECONDS, "the follower connects")
+        wait_for(lambda: following(follower), START_SECONDS, "the follower connects", lambda: follow_state(follower))
     with displays.leader.client(TOKEN) as leader:
         changed = leader.set_sea({"spectrum": "jonswap", "hs": 2.5, "tp": 9.0, "wind_direction": 20.0})
-    delays = [wait_for(lambda: same_sea(f, changed), CHANGE_SECONDS, "the sea reaches the follower")
-              for f in displays.followers]
+    delays = [wait_for(lambda: same_sea(f, changed), CHANGE_SECONDS, "the sea reaches the follower",
+                       lambda: follow_state(f)) for f in displays.followers]
     print(f"\nsea change reached the followers in {max(delays) * 1e3:.0f} ms")
     body = {"t": 12.5, "points": POINTS}
     for follower in displays.followers:
@@ -117,7 +121,8 @@ def test_a_clock_change_reaches_every_follower_and_live_frames_match(displays):
     with displays.leader.client(TOKEN) as leader:
         leader.set_clock(t=777.7, paused=True)
     for follower in displays.followers:
-        wait_for(lambda: read(follower, "/v1/clock")["t"] == 777.7, CHANGE_SECONDS, "the clock reaches the follower")
+        wait_for(lambda: read(follower, "/v1/clock")["t"] == 777.7, CHANGE_SECONDS, "the clock reaches the follower",
+                 lambda: read(follower, "/v1/clock"))
         assert read(follower, "/v1/clock")["paused"] is True
     assert len({tuple(tiles_of(s, None)) for s in displays.all}) == 1  # "now": the same live frame
     streams = [Stream(s.ws_url, ["height", "displacement", "normal"], dtype="f16", rate=10) for s in displays.all]
@@ -141,8 +146,8 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
     displays.leader.process.kill()
     displays.leader.process.wait()
     for follower in displays.followers:
-        wait_for(lambda: read(follower, "/v1/health")["follow"]["state"] == "reconnecting", START_SECONDS,
-                 "the follower notices its leader is gone")
+        wait_for(lambda: follow_state(follower)["state"] == "reconnecting", START_SECONDS,
+                 "the follower notices its leader is gone", lambda: follow_state(follower))
         assert read(follower, "/v1/health")["status"] == "ok"  # and keeps serving the last state
         assert read(follower, "/v1/stats")["follow"]["last_error"] is not None
     assert tiles_of(displays.followers[0], 12.5) == before
@@ -151,11 +156,12 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
     restarted = read(displays.leader, "/v1/sea")
     for follower in displays.followers:
         wait_for(lambda: following(follower, connections=2) and same_sea(follower, restarted), START_SECONDS,
-                 "the follower takes up the restarted leader")
+                 "the follower takes up the restarted leader", lambda: follow_state(follower))
     with displays.leader.client(TOKEN) as leader:
         changed = leader.set_sea({"spectrum": "jonswap", "wind_speed": 14.0, "fetch": 2e5})
     for follower in displays.followers:
-        wait_for(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives")
+        wait_for(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives",
+                 lambda: follow_state(follower))
         assert read(follower, "/v1/sea")["version"] > changed["version"]  # its own count keeps rising
         assert [tile[:2] for tile in tiles_of(follower, 12.5)] == [tile[:2] for tile in tiles_of(displays.leader, 12.5)]
 

@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 log = logging.getLogger("whitecap.server")
 BACKOFF_S = (0.1, 2.0)  # first and longest wait between reconnection attempts
 CONNECT_TIMEOUT_S = 5.0
-PING_S = 2.0  # a leader that stops answering pings for this long (twice) is gone
+PING_S = 5.0  # a ping this often; a leader that leaves one unanswered for twice as long is gone
 LEADER_WAIT_S = 120.0  # `serve --follow` waits this long at start for the leader's configuration
 
 
