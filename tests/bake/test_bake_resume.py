@@ -149,3 +149,15 @@ def test_a_second_bake_in_the_same_folder_is_refused(tmp_path):
     with FolderLock(tmp_path):
         out = run_bake(tmp_path, *SEA_FLAGS, "--size", "16", "--frames", "1", "--fps", "24", "--backend", "reference")
     assert out.returncode == 2 and "another bake is running" in out.stderr
+
+
+def test_a_truncated_manifest_is_named_in_words(tmp_path):
+    folder = tmp_path / "bake"
+    assert run_bake(folder, *bake_args(None, frames=2)).returncode == 0
+    manifest = folder / "manifest.json"
+    text = manifest.read_text()
+    only_format = json.dumps({"format": json.loads(text)["format"]})
+    for broken, words in ((text[: len(text) // 2], "not complete JSON"), (only_format, "has no 'frame_files' entry")):
+        manifest.write_text(broken)
+        out = run_bake(folder, *bake_args(None, frames=2))
+        assert out.returncode == 2 and words in out.stderr and "Traceback" not in out.stderr, out.stderr

@@ -189,3 +189,12 @@ def test_no_wind_is_needed_with_hs_and_tp_or_a_table(values):
     kx, ky = cartesian()
     psi = sea.directional_spectrum(kx, ky)
     assert np.isfinite(psi).all() and psi.sum() > 0.0
+
+
+def test_a_table_sea_is_bounded_like_a_given_hs():
+    from pydantic import ValidationError
+
+    with pytest.raises(ValidationError, match=r"table: its Hs .* at most 30 m"):
+        SeaState(spectrum="table", table=[(0.1, 1e6), (1.0, 1e6)])
+    assert SeaState(spectrum="table", table=[(0.1, 1e6), (1.0, 1e6)], hs=3.0).hs == pytest.approx(3.0)
+    assert SeaState(spectrum="table", table=[(0.5, 1.0), (1.0, 0.5)]).hs < 30.0

@@ -82,6 +82,15 @@ class Manifest:
             records = [FrameRecord.from_dict(r) for r in data["frame_files"]]
             return cls(data["parameters"], int(data["frames"]), str(data["whitecap"]), list(data["device"]),
                        {r.index: r for r in records})
-        except (OSError, ValueError, KeyError, TypeError) as error:
-            raise BakeError(f"{path} is not a whitecap bake manifest ({error}); "
+        except (OSError, ValueError, KeyError, TypeError, AttributeError) as error:
+            raise BakeError(f"{path} is not a whitecap bake manifest ({_problem(error)}); "
                             "use --overwrite to start the bake again") from None
+
+
+def _problem(error: Exception) -> str:
+    """What is wrong with a manifest, in words: a missing key is named as one."""
+    if isinstance(error, KeyError):
+        return f"it has no {error.args[0]!r} entry"
+    if isinstance(error, json.JSONDecodeError):
+        return f"not complete JSON: {error.msg} at line {error.lineno} column {error.colno}"
+    return str(error) or type(error).__name__

@@ -18,6 +18,7 @@ from .spreading import SpreadingName, spread
 SpectrumName = Literal["phillips", "pierson-moskowitz", "jonswap", "tma", "table"]
 TABLE_OMEGA = (1e-3, 1e3)  # rad/s: periods from 6 ms to 1.7 h
 TABLE_S_MAX = 1e6  # m²·s/rad
+HS_MAX = 30.0  # m: the largest Hs a sea may have, given (hs) or from a table
 Table = tuple[tuple[float, float], ...]
 
 
@@ -38,7 +39,7 @@ class SeaState(BaseModel):
     wind_direction: float = Field(0.0, description="direction the wind blows towards, degrees: 0 = +x, 90 = +y")
     fetch: float | None = Field(None, ge=10.0, le=1e7, description="distance the wind has blown over water, m")
     depth: float | None = Field(None, ge=0.1, le=1e5, description="water depth, m")
-    hs_input: float | None = Field(None, alias="hs", ge=1e-6, le=30.0,
+    hs_input: float | None = Field(None, alias="hs", ge=1e-6, le=HS_MAX,
                                    description="significant wave height Hs the sea is scaled to, m")
     tp_input: float | None = Field(None, alias="tp", ge=0.1, le=100.0,
                                    description="peak period, s (with hs or douglas)")
@@ -76,6 +77,9 @@ class SeaState(BaseModel):
         if found:
             raise ValueError("; ".join(found))
         _ = self._resolved  # resolve now, so a target with no energy to scale is a ValidationError
+        if self.spectrum == "table" and self.target_hs is None and self.hs > HS_MAX:
+            raise ValueError(f"table: its Hs (4 sqrt(m0)) is {self.hs:.4g} m; at most {HS_MAX:g} m, as for hs "
+                             "(or give hs to scale it)")
         return self
 
     @cached_property
