@@ -100,15 +100,15 @@ class OpenCLBackend:
             "WC_N": n, "WC_LOG2N": n.bit_length() - 1, "WC_LANES": lanes, "WC_WG": wg, "WC_BPW": n // (4 * wg),
             "WC_COLUMNS": self.column_batch, **kernel_defines()})
         if self.strategy == "lanes":
-            self.first_pass, self.second_pass = (self.program.inverse_fft_columns_evolved_lanes,
-                                                 self.program.inverse_fft_rows_lanes)
-            self.second_pass_to_height = self.program.inverse_fft_rows_to_height_lanes
+            self.first_pass, self.second_pass = (self._kernel("inverse_fft_columns_evolved_lanes"),
+                                                 self._kernel("inverse_fft_rows_lanes"))
+            self.second_pass_to_height = self._kernel("inverse_fft_rows_to_height_lanes")
             self.transposed_g = rt.zeros(len(PAIRS) * n * n * 8)
         else:
-            self.first_pass, self.second_pass = self.program.inverse_fft_rows_evolved, self.program.inverse_fft_columns
-        self.assemble = self.program.assemble_surface
-        self.accumulate = self.program.accumulate_foam
-        self.add_strain = self.program.add_cascade_strain
+            self.first_pass, self.second_pass = self._kernel("inverse_fft_rows_evolved"), self._kernel("inverse_fft_columns")
+        self.assemble = self._kernel("assemble_surface")
+        self.accumulate = self._kernel("accumulate_foam")
+        self.add_strain = self._kernel("add_cascade_strain")
         self.twiddle_g = rt.upload(twiddles(n))
         self.cascades = [_Cascade(rt, c, n, lanes) for c in plan.cascades]
         self.planes_g = rt.zeros(len(PAIRS) * n * n * 8)
@@ -120,6 +120,10 @@ class OpenCLBackend:
         self.strain_g = rt.zeros(4 * 4 * n * n)
         self.history_g = [rt.zeros(4 * n * n) for _ in (0, 1)]
         self.launches = 0
+
+    def _kernel(self, name: str) -> cl.Kernel:
+        """This engine's own kernel object (its arguments are its own; the program is shared per device)."""
+        return cl.Kernel(self.program, name)
 
     @property
     def foam_range(self) -> cltypes.float2:

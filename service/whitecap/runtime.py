@@ -3,6 +3,7 @@
 import math
 import os
 import sys
+import threading
 from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
@@ -107,17 +108,39 @@ def _no_fp64(devices: list[DeviceInfo]) -> str:
     return f"whitecap needs an OpenCL device with fp64 for the double-precision wave phase; found: {labels}"
 
 
+@dataclass
+class _DeviceContext:
+    """What every engine on one device shares: the context and the programs built in it."""
+
+    context: cl.Context
+    programs: dict[tuple, cl.Program]
+    lock: threading.Lock
+
+
+_CONTEXTS: dict[str, _DeviceContext] = {}
+_CONTEXTS_LOCK = threading.Lock()
+
+
+def _device_context(info: DeviceInfo) -> _DeviceContext:
+    """One context per device for the process: a context costs native memory that its release does not
+    give back, and an engine opens one per sea change in the service."""
+    with _CONTEXTS_LOCK:
+        if info.index not in _CONTEXTS:
+            _CONTEXTS[info.index] = _DeviceContext(cl.Context([info.device]), {}, threading.Lock())
+        return _CONTEXTS[info.index]
+
+
 class Runtime:
-    """One context and in-order queue on one device, with its built programs."""
+    """One in-order queue of its own on one device, in the device's shared context, with its built programs."""
 
     def __init__(self, info: DeviceInfo, profiling: bool = False) -> None:
         self.info = info
-        self.context = cl.Context([info.device])
+        self._shared = _device_context(info)
+        self.context = self._shared.context
         properties = cl.command_queue_properties.PROFILING_ENABLE if profiling else 0
         self.queue = cl.CommandQueue(self.context, properties=properties)
         self.profiling = profiling
         self.events: list[tuple[str, cl.Event]] = []  # (stage, event) of each command, when profiling
-        self._programs: dict[tuple, cl.Program] = {}
         self._host_memory: dict[int, list[np.ndarray]] = {}  # nbytes: blocks host_output may recycle
 
     def record(self, stage: str, event: cl.Event) -> cl.Event:
@@ -127,10 +150,12 @@ class Runtime:
         return event
 
     def program(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
+        """The program built from the sources with the defines, once per device for the process."""
         key = (sources, tuple(sorted(defines.items())))
-        if key not in self._programs:
-            self._programs[key] = self._build(sources, defines)
-        return self._programs[key]
+        with self._shared.lock:
+            if key not in self._shared.programs:
+                self._shared.programs[key] = self._build(sources, defines)
+            return self._shared.programs[key]
 
     def _build(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
         folder = kernel_dir()

@@ -1,7 +1,6 @@
 """Sea changes do not pile up: after a warm-up, 1 000 PUT /v1/sea leave the service's resident memory
-within a bound. The service keeps a bounded
-number of versions; the OpenCL engine still keeps native memory for each context it opens (about
-32 kB, two per change), which the opencl case holds to the same bound until the engine reuses them."""
+within a bound. The service keeps a bounded number of versions, and the OpenCL engines of every sea
+share one context and its programs per device (a context's native memory outlives its release)."""
 
 import httpx
 import pytest
@@ -37,7 +36,6 @@ def test_a_thousand_sea_changes_keep_memory_bounded(tmp_path):
     assert grown < KB_PER_CHANGE * changes, f"{grown} kB over {changes} changes"
 
 
-@pytest.mark.xfail(reason="each OpenCL context the engine opens keeps about 32 kB of native memory")
 def test_sea_changes_on_opencl_keep_memory_bounded(tmp_path, device):
     changes = scaled(300)
     with serving(tmp_path, device, "--size", "16") as service:
