@@ -1,5 +1,6 @@
 """Ocean: a sea state on a grid, computed per frame by a chosen backend."""
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -62,7 +63,7 @@ class Ocean:
     ) -> None:
         self.settings = OceanSettings(size=size, patch=patch, seed=seed, chop=chop, cascades=cascades, **settings)
         self.sea = sea
-        self.plan: OceanPlan = build_plan(sea, self.settings)
+        self.plan: OceanPlan = shared_plan(sea, self.settings)
         self.backend: Backend = make_backend(backend, self.plan, device)
         self.clock = FoamClock(self.settings.foam)
         self._foam_done: int | None = None
@@ -113,6 +114,13 @@ class Ocean:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+@functools.lru_cache(maxsize=4)
+def shared_plan(sea: SeaState, settings: OceanSettings) -> OceanPlan:
+    """The plan of a sea on a grid, built once for the oceans that share them (the service's live and
+    archive oceans, bench cases); plans are immutable, their foam calibration cached with them."""
+    return build_plan(sea, settings)
 
 
 def make_backend(name: str, plan: OceanPlan, device: str | None) -> Backend:

@@ -33,7 +33,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                             "--token-file, since other users see a command line)")
     group.add_argument("--token-file", type=Path, metavar="PATH", help="read the token from this file")
     group.add_argument("--device", help="OpenCL device (see `whitecap info`)")
-    group.add_argument("--backend", choices=("opencl", "reference"), default="opencl")
+    group.add_argument("--backend", choices=("opencl", "reference"), default="opencl",
+                       help="engine: OpenCL kernels, or the float64 NumPy reference (default opencl)")
     group.add_argument("--fps", type=float, default=30.0, help="frames per second of the shm ring (default 30)")
     group.add_argument("--shm", metavar="NAME", help="publish every frame into the POSIX shared-memory ring NAME")
     group.add_argument("--shm-slots", type=int, default=4, help="slots of the ring (default 4)")
@@ -45,7 +46,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                        help="serve requests whose Host is NAME (repeatable; addresses and localhost always; "
                             "'*': any)")
     group.add_argument("--viewer", type=Path, help="folder served at /viewer (default clients/web)")
-    group.add_argument("--log-level", default="info", choices=("critical", "error", "warning", "info", "debug"))
+    group.add_argument("--log-level", default="info", choices=("critical", "error", "warning", "info", "debug"),
+                       help="how much the service logs (default info)")
     add_clock_options(parser)
     limits = parser.add_argument_group("limits")
     for name, info in Limits.model_fields.items():
