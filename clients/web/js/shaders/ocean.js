@@ -144,7 +144,9 @@ void main() {
   }
   vec3 n = normalize(vec3(-slope, 1.0));
   float footprint = distance * uPixelAngle / sqrt(max(abs(v.z), 1e-3));
-  float cover = foamCover(foam, foamDetail(vBase, uWindAxes, uLatticeOffset), footprint);
+  // the streaks only where they show: without foam, or past their width, the cover is the coverage
+  float cover = foam > 0.0 && footprint < FOAM_CELL.y ? foamCover(foam, foamDetail(vBase, uWindAxes, uLatticeOffset), footprint)
+                                                      : clamp(foam, 0.0, 1.0);
   vec3 radiance = shadeWater(n, sigma2, v, vPosition.z, cover);
   outColour = vec4(tonemap(radiance), 1.0);
 }
