@@ -67,8 +67,10 @@ def valid_inputs(draw: st.DrawFn) -> dict:
     speed = draw(st.floats(0.0, 60.0) if wind == "wind_speed" else st.floats(0.0, 12.0))
     if spectrum == "table":
         omega = sorted(set(draw(st.lists(st.floats(1e-3, 1e3), min_size=2, max_size=6, unique=True))))
-        values["table"] = [(w, draw(st.floats(0.0, 1e6))) for w in omega]
-        values["hs"] = draw(maybe(st.floats(1e-6, 30.0))) if any(s > 1e-200 for _, s in values["table"]) else None
+        scaled = draw(st.booleans())  # hs scales any table; without it, S <= 0.05 keeps Hs <= 30 m
+        values["table"] = [(w, draw(st.floats(0.0, 1e6 if scaled else 0.05))) for w in omega]
+        energy = any(s > 1e-200 for _, s in values["table"])
+        values["hs"] = draw(st.floats(1e-6, 30.0)) if scaled and energy else None
     elif spectrum == "phillips" or draw(st.booleans()):
         values[wind] = draw(st.floats(0.01, 60.0) if wind == "wind_speed" else st.floats(0.5, 12.0))
         u10 = values[wind] if wind == "wind_speed" else 0.836 * values[wind] ** 1.5
