@@ -118,7 +118,7 @@ def test_extreme_settings_sweep():
     """U 0…60, depth 0.1…∞, γ 1…7, every spectrum × spreading, with and without swell."""
     for u, depth, gamma, spectrum, spreading, swell in itertools.product(
         (0.0, 1e-3, 0.3, 60.0), (0.1, None), (1.0, 7.0), SPECTRA, SPREADINGS, (0.0, 1.0)):
-        wind = {"wind_speed": u} if spectrum != "table" else {"table": [(1e-3, 1e6), (1e3, 0.0)]}
+        wind = {"wind_speed": u} if spectrum != "table" else {"table": [(1e-3, 1e6), (1e3, 0.0)], "hs": 30.0}
         fetch = {"fetch": 10.0 if gamma == 7.0 else 1e7} if spectrum in ("jonswap", "tma") else {}
         sea = SeaState(spectrum=spectrum, depth=depth or (0.1 if spectrum == "tma" else None), gamma=gamma,
                        spreading=spreading, swell=swell, capillary=gamma == 7.0, **wind, **fetch)
