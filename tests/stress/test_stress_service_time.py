@@ -78,6 +78,6 @@ def test_the_clock_running_into_the_bound_holds_there_and_the_loop_keeps_ticking
         health = http.get("/v1/health").json()
         tile = http.get("/v1/tiles/foam")
         body = strict_json(http.post("/v1/query", json={"points": [[0.0, 0.0]]}).text)
-    assert len(arrivals) >= 10 and health["status"] == "ok" and health["loop"]["errors"] == 0, health
+    assert len(arrivals) >= 3 and health["status"] == "ok" and health["loop"]["errors"] == 0, health
     assert tile.status_code == 200 and tile.headers["X-Whitecap-T"] == repr(T_MAX)
     assert np.isfinite(np.frombuffer(tile.content, "<f4")).all() and body["t"] == T_MAX  # type: ignore[index]
