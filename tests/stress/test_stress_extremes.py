@@ -57,8 +57,8 @@ def test_seas_by_height_and_period(device, spectrum, hs, tp):
         assert_within_bounds(Ocean(sea, size=32, patch=patch, chop=3.0, device=device), t)
 
 
-def test_the_largest_grid(device):  # ~40 s on two idle cores, mostly the 4096^2 spectrum plan
+def test_the_largest_grid(each_device):  # ~40 s on two idle cores, mostly the plan; once per device
     # a short foam history keeps the first frame of 4096^2 to a few transforms
     foam = FoamSettings(warmup=0.2)
-    ocean = Ocean(jonswap(60.0, 7.0, None), size=4096, patch=1e5, chop=3.0, foam=foam, device=device)
+    ocean = Ocean(jonswap(60.0, 7.0, None), size=4096, patch=1e5, chop=3.0, foam=foam, device=each_device)
     assert_within_bounds(ocean, 1e9)

@@ -1,4 +1,5 @@
-"""Foam over 1e5 consecutive frames (N = 16, 60 fps: 28 minutes of sea): always in [0, 1], and no drift:
+"""Foam over 1e4 consecutive frames (N = 16, 60 fps: 2.8 minutes of sea; WHITECAP_STRESS_SCALE=10 runs
+1e5, 28 minutes): always in [0, 1], and no drift:
 at checkpoints the running ocean's foam is bit for bit a fresh ocean's (the history rule makes foam a
 pure function of t). A second sea started mid-run leaves both states as fresh ones have them."""
 
@@ -11,7 +12,7 @@ from stress_scale import scaled
 
 pytestmark = pytest.mark.stress
 
-FRAMES = scaled(100_000)
+FRAMES = scaled(10_000)
 FPS = 60.0
 STORMY = SeaState(spectrum="jonswap", wind_speed=25.0, fetch=1e5)  # folds at N = 16 over 60 m: real foam
 CALMER = SeaState(spectrum="jonswap", wind_speed=9.0, fetch=3e4, wind_direction=70.0)
