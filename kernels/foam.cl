@@ -64,6 +64,8 @@ __kernel void accumulate_foam(__global const float* strain, const float2 range, 
                               __global float* history0, __global float* history1) {
     int i = get_global_id(1) * WC_N + get_global_id(0) * WC_LANES;
     real source = breaking(whole_jacobian(strain, i), range);
-    if (modes.x) vstore_real(modes.x == 1 ? fmax(decay * vload_real(0, history0 + i), source) : source, 0, history0 + i);
-    if (modes.y) vstore_real(modes.y == 1 ? fmax(decay * vload_real(0, history1 + i), source) : source, 0, history1 + i);
+    if (modes.x)
+        vstore_real(modes.x == 1 ? fmax(decay * vload_real(0, history0 + i), source) : source, 0, history0 + i);
+    if (modes.y)
+        vstore_real(modes.y == 1 ? fmax(decay * vload_real(0, history1 + i), source) : source, 0, history1 + i);
 }

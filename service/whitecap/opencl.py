@@ -105,7 +105,8 @@ class OpenCLBackend:
             self.second_pass_to_height = self._kernel("inverse_fft_rows_to_height_lanes")
             self.transposed_g = rt.zeros(len(PAIRS) * n * n * 8)
         else:
-            self.first_pass, self.second_pass = self._kernel("inverse_fft_rows_evolved"), self._kernel("inverse_fft_columns")
+            self.first_pass = self._kernel("inverse_fft_rows_evolved")
+            self.second_pass = self._kernel("inverse_fft_columns")
         self.assemble = self._kernel("assemble_surface")
         self.accumulate = self._kernel("accumulate_foam")
         self.add_strain = self._kernel("add_cascade_strain")
