@@ -15,17 +15,17 @@ KB_PER_CHANGE = 1.5  # the bound, 1.5 MB over 1 000 changes: keeping every versi
 SEAS = ({"spectrum": "jonswap", "wind_speed": 9.0, "fetch": 5e4}, {"spectrum": "jonswap", "hs": 1.5, "tp": 7.0})
 
 
-def grown_kb(service, changes: int) -> int:
+def grown_kb(service, changes: int, warm_up: int = WARM_UP) -> int:
     with httpx.Client(base_url=service.url, timeout=60) as http:
         def change(count: int) -> None:
             for i in range(count):
                 answer = http.put("/v1/sea", json=SEAS[i % 2])
                 assert answer.status_code == 200, answer.text
 
-        change(WARM_UP)
+        change(warm_up)
         before = memory_kb(service.process.pid)
         change(changes)
-        assert http.get("/v1/sea").json()["version"] == WARM_UP + changes
+        assert http.get("/v1/sea").json()["version"] == warm_up + changes
     return memory_kb(service.process.pid) - before
 
 
@@ -39,5 +39,5 @@ def test_a_thousand_sea_changes_keep_memory_bounded(tmp_path):
 def test_sea_changes_on_opencl_keep_memory_bounded(tmp_path, device):
     changes = scaled(300)
     with serving(tmp_path, device, "--size", "16") as service:
-        grown = grown_kb(service, changes)
+        grown = grown_kb(service, changes, warm_up=3 * WARM_UP)  # the driver's pools fill over the first ~300
     assert grown < KB_PER_CHANGE * changes, f"{grown} kB over {changes} changes"
