@@ -68,9 +68,9 @@ class OceanPlan:
         if foam.threshold is not None:
             return foam.threshold
         u10 = implied_wind(self.sea)
-        reference = fully_developed_reference(self.sea) if self.sea.wind_speed_u10 is not None else None
         if u10 < CALM_WIND:
             return whitecaps.NO_FOAM
+        reference = fully_developed_reference(self.sea, u10) if self.sea.wind_speed_u10 is not None else None
         modes = []
         for c in self.cascades:
             power = c.power if reference is None else _power(reference, c.kx, c.ky, c.band, c.patch)
@@ -91,9 +91,8 @@ def implied_wind(sea: SeaState) -> float:
     return FULLY_DEVELOPED_WAVE_AGE * GRAVITY / sea.peak_omega if sea.peak_omega > 0.0 else 0.0
 
 
-def fully_developed_reference(sea: SeaState) -> SeaState:
-    """The Pierson–Moskowitz sea in this sea's wind, direction, depth and spreading."""
-    u10 = implied_wind(sea)
+def fully_developed_reference(sea: SeaState, u10: float) -> SeaState:
+    """The Pierson–Moskowitz sea in a wind of u10 and this sea's direction, depth and spreading."""
     return SeaState(spectrum="pierson-moskowitz", wind_speed=min(u10, 60.0), wind_direction=sea.wind_direction,
                     depth=sea.depth, spreading=sea.spreading, swell=sea.swell,
                     small_wave_cutoff=sea.small_wave_cutoff, capillary=sea.capillary)

@@ -46,13 +46,7 @@ def tangents(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bo
 
 
 def jacobian(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bool) -> np.ndarray:
-    if chop == 0.0:
-        return np.ones_like(next(iter(f.values())))
-    if spectral:
-        dxx, dyy, dxy = (chop * f[n] for n in ("dxx", "dyy", "dxy"))
-        return (1.0 + dxx) * (1.0 + dyy) - dxy * dxy
-    tx, ty = tangents({"h": np.zeros_like(f["dx"]), **f}, chop, spacing, spectral)
-    return tx[..., 0] * ty[..., 1] - tx[..., 1] * ty[..., 0]
+    return strain_jacobian(strain(f, chop, spacing, spectral))
 
 
 def strain(f: dict[str, np.ndarray], chop: float, spacing: float, spectral: bool) -> np.ndarray:

@@ -61,13 +61,9 @@ class StrainStatistics:
     def series(self, step: float, length: int) -> np.ndarray:
         """J at lattice lags 0, step, ..., (length - 1) step back from now, (samples, length): draws of the
         joint Gaussian of the strains along time (the same draws every call)."""
-        lags = np.arange(length) * step
-        blocks = np.einsum("b,bij->ij", np.ones_like(self.omega), self.weight)  # C(0)
-        covariance = np.empty((length, 3, length, 3))
-        for p in range(length):
-            shift = np.cos(np.outer(lags[p] - lags, self.omega))  # (length, bins)
-            covariance[p] = np.einsum("qb,bij->iqj", shift, self.weight)
-        del blocks
+        lag = np.arange(length)
+        by_lag = np.einsum("db,bij->dij", np.cos(np.outer(lag * step, self.omega)), self.weight)  # C(d step)
+        covariance = by_lag[np.abs(lag[:, None] - lag[None, :])].transpose(0, 2, 1, 3)  # (p, i, q, j)
         values, vectors = np.linalg.eigh(covariance.reshape(3 * length, 3 * length))
         root = vectors * np.sqrt(np.clip(values, 0.0, None))
         strains = (root @ np.random.default_rng(_SEED).standard_normal((3 * length, _SAMPLES))).reshape(length, 3, -1)
