@@ -1,5 +1,7 @@
-"""Every kernel test runs on every usable OpenCL device (restrict with WHITECAP_TEST_DEVICES=0:0,1:0), with
-each FFT strategy the device can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy).
+"""Every test that takes `device` runs on every usable OpenCL device (restrict with
+WHITECAP_TEST_DEVICES=0:0,1:0). The kernel tests (STRATEGY_TESTS) run there with each FFT strategy the device
+can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy); the service, bake, bench and
+renderer tests over them run once per device, on its default strategy.
 
 Tiers (pyproject's addopts run the fast one alone): `-m stress` the slow tests, marked in their modules or
 named in STRESS_TIER below; `-m browser` every test that uses the `browser` fixture (Playwright driving
@@ -63,12 +65,38 @@ def each_device(request: pytest.FixtureRequest) -> str:
     return request.param
 
 
-@pytest.fixture(params=DEVICE_STRATEGIES or [None],
-                ids=[f"{d}-{s}" for d, s in DEVICE_STRATEGIES] or ["no-device"])
+STRATEGY_TESTS = (  # node-id prefixes of the tests that check the kernels strategy by strategy
+    "tests/test_opencl.py",
+    "tests/test_runtime.py",
+    "tests/test_foam.py",
+    "tests/test_stability.py",
+    "tests/stress/test_stress_extremes.py",
+    "tests/stress/test_stress_foam.py",
+    "tests/test_cli.py::test_info_names_the_fft_strategy",
+)
+
+
+def pytest_generate_tests(metafunc: pytest.Metafunc) -> None:
+    if "device" not in metafunc.fixturenames:
+        return
+    if metafunc.definition.nodeid.startswith(STRATEGY_TESTS):
+        lanes = DEVICE_STRATEGIES
+        ids = [f"{d}-{s}" for d, s in lanes]
+    else:
+        lanes = [(d.index, None) for d in DEVICES]
+        ids = [d for d, _ in lanes]
+    metafunc.parametrize("device", lanes or [None], ids=ids or ["no-device"], indirect=True)
+
+
+@pytest.fixture
 def device(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
-    """A device index, with WHITECAP_FFT set to one of its strategies."""
+    """A device index, with WHITECAP_FFT set to the strategy under test (kernel tests) or left unset (the
+    device's default strategy)."""
     if request.param is None:
         pytest.fail("no OpenCL device with fp64 found: install pocl-binary-distribution")
     index, strategy = request.param
-    monkeypatch.setenv("WHITECAP_FFT", strategy)
+    if strategy is None:
+        monkeypatch.delenv("WHITECAP_FFT", raising=False)
+    else:
+        monkeypatch.setenv("WHITECAP_FFT", strategy)
     return index
