@@ -16,6 +16,7 @@ RUN python -c "import tomllib; print(*tomllib.load(open('pyproject.toml', 'rb'))
 COPY README.md ./
 COPY kernels ./kernels
 COPY service ./service
+COPY clients/python ./clients/python
 RUN /opt/whitecap/bin/pip install --no-deps .
 
 FROM ${BASE}

@@ -18,17 +18,12 @@ import time
 from pathlib import Path
 from tempfile import TemporaryDirectory
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parents[1] / "clients" / "python"))
-
-import httpx  # noqa: E402
-from service_process import ServiceProcess  # noqa: E402
+import httpx
+from service_process import ServiceProcess
 
 RATE = 60.0
 SUBSCRIBER = """
-import json, sys, time
-sys.path.insert(0, {clients!r})
+import json, time
 from whitecap_client import Stream
 with Stream({url!r}, ["height", "displacement", "normal"], dtype="f16", rate={rate}) as stream:
     while time.time() < {start!r}:  # every client measures the same window
@@ -50,7 +45,7 @@ def cpu_seconds(pid: int) -> float:
 
 def fan_out(service: ServiceProcess, epoch: float, subscribers: int, seconds: float) -> str:
     start = time.time() + 3.0 + 0.3 * subscribers  # time for the clients to start and subscribe
-    code = SUBSCRIBER.format(clients=str(HERE.parents[1] / "clients" / "python"), url=service.ws_url, rate=RATE,
+    code = SUBSCRIBER.format(url=service.ws_url, rate=RATE,
                              seconds=seconds, epoch=epoch, start=start)
     procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
              for _ in range(subscribers)]

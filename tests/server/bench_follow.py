@@ -8,19 +8,14 @@ Targets: a change reaches every follower within 1 s; 1 000 points per query with
 """
 
 import argparse
-import sys
 import time
 from pathlib import Path
 from tempfile import TemporaryDirectory
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parents[1] / "clients" / "python"))
-
-import httpx  # noqa: E402
-import numpy as np  # noqa: E402
-from bench_service import percentiles  # noqa: E402
-from service_process import ServiceProcess  # noqa: E402
+import httpx
+import numpy as np
+from bench_service import percentiles
+from service_process import ServiceProcess
 
 SEAS = ({"spectrum": "jonswap", "hs": 2.0 + 0.25 * i, "tp": 8.0 + 0.5 * i} for i in range(1000))
 POINTS = 1000

@@ -16,13 +16,11 @@ import uuid
 from pathlib import Path
 from tempfile import TemporaryDirectory
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parents[1] / "clients" / "python"))
+import httpx
+from service_process import ServiceProcess
+from whitecap_client import ShmReader
 
-import httpx  # noqa: E402
-from service_process import ServiceProcess  # noqa: E402
-from whitecap_client import ShmReader  # noqa: E402
+REPO = Path(__file__).resolve().parents[2]
 
 
 def percentiles(seconds: list[float]) -> str:
@@ -52,8 +50,7 @@ def tile_latency(folder: Path, device: str, size: int, count: int) -> None:
 
 
 SUBSCRIBER = """
-import json, sys, time
-sys.path.insert(0, {clients!r})
+import json, time
 from whitecap_client import Stream
 with Stream({url!r}, ["displacement", "normal"], rate={rate}) as stream:
     list(stream.frames(3))
@@ -69,7 +66,7 @@ def stream_rate(folder: Path, device: str, size: int, subscribers: int, seconds:
     """Subscribers run `seconds`; the service's own rate is read over the middle half of that."""
     service = ServiceProcess.start(folder / f"stream{subscribers}", device, "--size", str(size), "--max-rate", "60")
     try:
-        code = SUBSCRIBER.format(clients=str(HERE.parents[1] / "clients" / "python"), url=service.ws_url, rate=60,
+        code = SUBSCRIBER.format(url=service.ws_url, rate=60,
                                  seconds=seconds)
         procs = [subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
                  for _ in range(subscribers)]
@@ -94,7 +91,7 @@ def shm_cost(folder: Path, device: str, size: int, reads: int) -> None:
     service = ServiceProcess.start(folder / "shm", device, "--size", str(size), "--shm", name, "--fps", "30")
     binary = folder / "whitecap_shm_example"
     subprocess.run(["gcc", "-O2", "-std=c11", "-D_POSIX_C_SOURCE=200809L", "-o", str(binary),
-                    str(HERE.parents[1] / "clients" / "c" / "example.c"), "-lrt"], check=True)
+                    str(REPO / "clients" / "c" / "example.c"), "-lrt"], check=True)
     try:
         with ShmReader(name) as ring:
             ring.wait(timeout=60)
