@@ -1,4 +1,5 @@
-"""The interface both engines implement: per cascade, fields at t and one foam lattice step."""
+"""The interface both engines implement: per cascade, fields at t, one foam lattice step, and the
+label of what computes them."""
 
 from typing import Protocol
 
@@ -22,4 +23,14 @@ class Backend(Protocol):
         """One foam history step at time t: accumulator c skips, continues or restarts by modes[c]."""
         ...
 
+    def identity(self) -> str:
+        """The one label of the engine's device: everything besides the configuration that decides a
+        frame's bits (the device and its driver, or the NumPy build), for people and for config ids."""
+        ...
+
     def close(self) -> None: ...
+
+
+def opencl_identity(label: str, driver: str) -> str:
+    """An OpenCL device's identity: its label (index, name, platform, kind) and its driver version."""
+    return f"{label}, driver {driver}"

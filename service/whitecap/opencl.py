@@ -13,6 +13,7 @@ import numpy as np
 import pyopencl as cl
 from pyopencl import cltypes
 
+from whitecap.backend import opencl_identity
 from whitecap.fields import PAIRS, Packing, required_fields
 from whitecap.foam import FoamClock, FoamMix
 from whitecap.plan import OceanPlan
@@ -257,6 +258,9 @@ class OpenCLBackend:
             cltypes.make_int2(*modes), *self.history_g,
         ))
         self.launches += 1
+
+    def identity(self) -> str:
+        return opencl_identity(self.runtime.info.label, self.runtime.driver)
 
     def close(self) -> None:
         self.runtime.queue.finish()

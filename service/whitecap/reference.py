@@ -1,6 +1,7 @@
 """Float64 NumPy engine: the reference every OpenCL kernel is checked against, and a usable backend."""
 
 import math
+import platform
 
 import numpy as np
 
@@ -89,6 +90,9 @@ class ReferenceBackend:
                 self.foam[c] = np.maximum(self.decay * self.foam[c], source)
             elif mode == RESTART:
                 self.foam[c] = source
+
+    def identity(self) -> str:
+        return f"reference: NumPy {np.__version__} float64 on {platform.machine()}"
 
     def close(self) -> None:
         pass
