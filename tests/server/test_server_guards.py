@@ -72,14 +72,15 @@ def test_an_error_does_not_echo_a_huge_input(shared_service):
 
 
 @pytest.mark.stress
-def test_a_connection_that_sends_no_request_is_closed(shared_service):
-    from whitecap.server.protocol import HEAD_SECONDS
-
-    with socket.create_connection(("127.0.0.1", shared_service.port), timeout=HEAD_SECONDS + 20) as sock:
+def test_a_connection_that_sends_no_request_is_closed(start_service, device):
+    head_timeout = 1.0
+    service = start_service(device, "--size", "16", "--head-timeout", str(head_timeout))
+    assert httpx.get(service.url + "/v1/info").json()["limits"]["head_timeout"] == head_timeout
+    started = time.monotonic()
+    with socket.create_connection(("127.0.0.1", service.port), timeout=head_timeout + 20) as sock:
         sock.sendall(b"GET /v1/health HTTP/1.1\r\n")  # and never the rest
-        started = time.monotonic()
         assert sock.recv(4096) == b""  # closed by the service
-        assert time.monotonic() - started < HEAD_SECONDS + 10
+    assert head_timeout <= time.monotonic() - started < head_timeout + 10
 
 
 def test_serve_says_where_it_is_at_start(shared_service):

@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
 
     from whitecap.server.app import create_app
     from whitecap.server.follower import follower_config
-    from whitecap.server.protocol import ServiceProtocol
+    from whitecap.server.protocol import service_protocol
 
     options = options_from_args(args)
     check_clock(options.clock, options.limits.max_clock_rate)
@@ -141,7 +141,7 @@ def run(args: argparse.Namespace) -> int:
     app = create_app(config, options, on_ready=announce(_url(options.host, sock.getsockname()[1])))
     # permessage-deflate off: float frames barely compress, and zlib on the event loop would stall it.
     server = uvicorn.Server(uvicorn.Config(
-        app, http=ServiceProtocol, ws="websockets-sansio", ws_per_message_deflate=False, log_level=args.log_level,
+        app, http=service_protocol(options.limits.head_timeout), ws="websockets-sansio", ws_per_message_deflate=False, log_level=args.log_level,
         lifespan="on", timeout_graceful_shutdown=5, limit_concurrency=options.limits.max_connections,
         timeout_keep_alive=options.limits.keep_alive))
     server.run(sockets=[sock])

@@ -24,6 +24,7 @@ class Limits(BaseModel):
     max_clock_rate: float = Field(64.0, ge=0.0, le=1.0e4, description="fastest simulation clock, sim s per s")
     max_connections: int = Field(256, ge=1, le=65536, description="most open connections; more are answered 503")
     keep_alive: float = Field(5.0, gt=0.0, le=600.0, description="seconds an idle keep-alive connection stays open")
+    head_timeout: float = Field(10.0, gt=0.0, le=600.0, description="seconds a new connection has to send its request head")
 
 
 class ServiceOptions(BaseModel):

@@ -1,21 +1,22 @@
 """uvicorn's HTTP protocol with the service's manners: a malformed request gets the JSON error body,
-and a connection that has not sent a complete request head within HEAD_SECONDS is closed."""
+and a connection that has not sent a complete request head within `head_seconds` is closed
+(`--head-timeout`)."""
 
 import asyncio
 import json
 
 from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
 
-HEAD_SECONDS = 10.0
 MALFORMED = json.dumps({"error": "request: malformed HTTP request", "field": "request", "status": 400}).encode()
 
 
 class ServiceProtocol(HttpToolsProtocol):
+    head_seconds: float  # service_protocol sets it
     _head_timer: asyncio.TimerHandle | None = None
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         super().connection_made(transport)
-        self._head_timer = self.loop.call_later(HEAD_SECONDS, self._head_overdue)
+        self._head_timer = self.loop.call_later(self.head_seconds, self._head_overdue)
 
     def on_headers_complete(self) -> None:
         self._stop_head_timer()
@@ -40,3 +41,8 @@ class ServiceProtocol(HttpToolsProtocol):
                 + str(len(MALFORMED)).encode() + b"\r\nconnection: close\r\n\r\n")
         self.transport.write(head + MALFORMED)
         self.transport.close()
+
+
+def service_protocol(head_seconds: float) -> type[ServiceProtocol]:
+    """The protocol class for uvicorn (which makes one per connection) with this head timeout."""
+    return type("ServiceProtocol", (ServiceProtocol,), {"head_seconds": head_seconds})
