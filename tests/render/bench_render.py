@@ -8,17 +8,14 @@ import tempfile
 import time
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE))
+from conftest import CHROMIUM, CHROMIUM_ARGS, REPO
 
-from conftest import CHROMIUM, CHROMIUM_ARGS, REPO  # noqa: E402
-
-from whitecap import Ocean, SeaState  # noqa: E402
-from whitecap.render import Camera, Sun, View  # noqa: E402
-from whitecap.render.numpy_renderer import NumpyRenderer  # noqa: E402
-from whitecap.render.scene import scene_from_ocean  # noqa: E402
-from whitecap.runtime import choose_device  # noqa: E402
-from whitecap.server.process import ServiceProcess  # noqa: E402
+from whitecap import Ocean, SeaState
+from whitecap.render import Camera, Sun, View
+from whitecap.render.numpy_renderer import NumpyRenderer
+from whitecap.render.scene import scene_from_ocean
+from whitecap.runtime import choose_device
+from whitecap.server.process import ServiceProcess
 
 SEA = ("--spectrum", "pierson-moskowitz", "--wind-speed", "17")  # Beaufort 7-8
 SIZE, CASCADES = "256", "3"

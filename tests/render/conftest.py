@@ -1,20 +1,15 @@
-"""A real `whitecap serve` (tests/server's ServiceProcess) and Debian's headless Chromium through
+"""A real `whitecap serve` serving the viewer from clients/web, and Debian's headless Chromium through
 Playwright, with WebGL2 on SwiftShader, for the viewer tests."""
 
 import shutil
-import sys
 from pathlib import Path
 
 import pytest
 
+from whitecap.runtime import choose_device
+from whitecap.server.process import ServiceProcess
+
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "clients" / "python"))
-sys.path.insert(0, str(REPO / "tests" / "server"))
-
-from service_process import ServiceProcess  # noqa: E402
-
-from whitecap.runtime import choose_device  # noqa: E402
-
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-gl=angle", "--use-angle=swiftshader",
                  "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
@@ -22,12 +17,21 @@ CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-gl=angle"
 VIEWER_SEA = ("--spectrum", "jonswap", "--wind-speed", "12", "--fetch", "1e5")
 
 
+def serve_viewer(folder: Path, device: str, *args: str, sea: tuple[str, ...] = VIEWER_SEA) -> ServiceProcess:
+    """`whitecap serve` on this device with the viewer of clients/web; the caller stops it."""
+    return ServiceProcess.launch(folder, "--device", device, *sea, *args, "--viewer", str(REPO / "clients" / "web"))
+
+
+@pytest.fixture(scope="session", name="serve_viewer")
+def serve_viewer_fixture():
+    return serve_viewer
+
+
 @pytest.fixture(scope="module")
 def viewer_service(tmp_path_factory: pytest.TempPathFactory):
-    """N = 128, three cascades, on the default OpenCL device; the viewer is served from clients/web."""
-    device = choose_device(None)[0].index
-    service = ServiceProcess.start(tmp_path_factory.mktemp("viewer-service"), device, "--size", "128",
-                                   "--cascades", "3", "--viewer", str(REPO / "clients" / "web"), sea=VIEWER_SEA)
+    """N = 128, three cascades, on the default OpenCL device."""
+    service = serve_viewer(tmp_path_factory.mktemp("viewer-service"), choose_device(None)[0].index, "--size", "128",
+                           "--cascades", "3")
     yield service
     service.stop()
 

@@ -6,15 +6,12 @@ import sys
 from pathlib import Path
 
 from PIL import Image
+from views import SHOTS
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from views import SHOTS  # noqa: E402
-
-from whitecap import Ocean, SeaState  # noqa: E402
-from whitecap.render import Camera, Sun, View  # noqa: E402
-from whitecap.render.numpy_renderer import NumpyRenderer  # noqa: E402
-from whitecap.render.scene import scene_from_ocean  # noqa: E402
+from whitecap import Ocean, SeaState
+from whitecap.render import Camera, Sun, View
+from whitecap.render.numpy_renderer import NumpyRenderer
+from whitecap.render.scene import scene_from_ocean
 
 PICTURES = ("b8_50m_sun_behind", "b5_50m_low_sun", "b5_5km")
 

@@ -117,14 +117,11 @@ def test_whitecaps_are_white_in_a_gale_and_absent_in_a_light_breeze(offscreen, s
 
 
 @pytest.fixture(scope="module")
-def gale_viewer(browser, tmp_path_factory, render_device):
+def gale_viewer(browser, tmp_path_factory, render_device, serve_viewer):
     from test_render_viewer import open_viewer
 
-    from service_process import ServiceProcess
-
-    service = ServiceProcess.start(tmp_path_factory.mktemp("regression-service"), render_device, "--size", str(SIZE),
-                                   "--cascades", str(CASCADES), "--viewer", str(Path(__file__).parents[2] / "clients" / "web"),
-                                   sea=("--spectrum", "pierson-moskowitz", "--beaufort", "8"))
+    service = serve_viewer(tmp_path_factory.mktemp("regression-service"), render_device, "--size", str(SIZE),
+                           "--cascades", str(CASCADES), sea=("--spectrum", "pierson-moskowitz", "--beaufort", "8"))
     viewer = open_viewer(browser, f"{service.url}/viewer/?ui=0&t={T}&grid=2", {"width": WIDTH, "height": HEIGHT})
     viewer.wait("window.whitecap.state.drawn")
     yield viewer

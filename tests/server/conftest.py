@@ -1,17 +1,11 @@
 """Real services for the server tests: `whitecap serve` in a subprocess on a free loopback port, ready
-once /v1/health answers; the clients come from clients/python on the repo path."""
+once /v1/health answers; the clients are whitecap_client, installed with whitecap."""
 
 import os
-import sys
 from pathlib import Path
 
 import pytest
-
-REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "clients" / "python"))
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from service_process import SEA, ServiceProcess  # noqa: E402
+from service_process import SEA, ServiceProcess
 
 
 @pytest.fixture(scope="session")

@@ -10,13 +10,9 @@ import json
 import signal
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "clients" / "python"))
-
-from whitecap_client import ShmReader  # noqa: E402
+from whitecap_client import ShmReader
 
 STRESS_SIZE = 32
 STRESS_CHANNELS = ("height", "displacement", "normal")
