@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from pydantic import ValidationError
 
 from whitecap.config import ConfigError, add_config_options, config_from_args, describe_validation_error
-from whitecap.runtime import choose_device
+from whitecap.errors import WhitecapError
 from whitecap.server.options import Limits, ServiceOptions
 from whitecap.server.wallclock import add_clock_options, check_clock, clock_options_from_args
 from whitecap.settings import parse_outputs
@@ -60,8 +60,8 @@ def options_from_args(args: argparse.Namespace) -> ServiceOptions:
               if key.startswith(LIMIT_PREFIX) and value is not None}
     try:
         channels = tuple(parse_outputs([part.strip() for part in args.shm_channels.split(",") if part.strip()]))
-    except ValueError as error:
-        raise ConfigError(f"shm_channels: {error}") from None
+    except WhitecapError as error:
+        raise ConfigError(f"shm_channels: {error.message}") from None
     try:
         return ServiceOptions(
             host=args.host, port=args.port, token=_token(args), device=args.device, backend=args.backend,
@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
 
     from whitecap.server.app import create_app
     from whitecap.server.follower import follower_config
-    from whitecap.server.protocol import service_protocol
+    from whitecap.server.protocol import StreamProtocol, service_protocol
 
     options = options_from_args(args)
     check_clock(options.clock, options.limits.max_clock_rate)
@@ -128,7 +128,9 @@ def run(args: argparse.Namespace) -> int:
     if config.ocean.size > options.limits.max_size:
         raise ConfigError(f"ocean.size: {config.ocean.size} is above the service's --max-size "
                           f"{options.limits.max_size}; raise --max-size or lower --size")
-    if options.backend == "opencl":
+    if options.backend == "opencl":  # the OpenCL engine is imported only when chosen
+        from whitecap.runtime import choose_device
+
         choose_device(options.device)
     name = options.shm_name
     if name is not None and Path("/dev/shm", name).exists():
@@ -141,7 +143,8 @@ def run(args: argparse.Namespace) -> int:
     app = create_app(config, options, on_ready=announce(_url(options.host, sock.getsockname()[1])))
     # permessage-deflate off: float frames barely compress, and zlib on the event loop would stall it.
     server = uvicorn.Server(uvicorn.Config(
-        app, http=service_protocol(options.limits.head_timeout), ws="websockets-sansio", ws_per_message_deflate=False, log_level=args.log_level,
+        app, http=service_protocol(options.limits.head_timeout), ws=StreamProtocol, ws_per_message_deflate=False,
+        log_level=args.log_level,
         lifespan="on", timeout_graceful_shutdown=5, limit_concurrency=options.limits.max_connections,
         timeout_keep_alive=options.limits.keep_alive))
     server.run(sockets=[sock])
