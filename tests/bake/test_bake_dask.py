@@ -46,7 +46,7 @@ def scheduler(tmp_path):
                                   stdout=logs, stderr=logs)]
     try:
         _wait_for_port(port, 60)
-        processes.append(subprocess.Popen([dask, "worker", address, "--nthreads", "2", "--no-dashboard",
+        processes.append(subprocess.Popen([dask, "worker", address, "--nthreads", "2", "--no-dashboard", "--no-nanny",
                                            "--host", "127.0.0.1"], stdout=logs, stderr=logs))
         yield address
     finally:
@@ -71,6 +71,7 @@ def test_an_existing_cluster_bakes_the_same_bytes(tmp_path, device, scheduler):
 
 
 def test_an_unreachable_scheduler_exits_2_with_one_line(tmp_path):
-    out = run_bake(tmp_path, *bake_args(None, "--backend", "reference", frames=1), "--scheduler",
-                   f"tcp://127.0.0.1:{_free_port()}")
-    assert out.returncode == 2 and out.stderr.count("\n") == 1 and "Dask scheduler" in out.stderr
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    out = run_bake(tmp_path, *bake_args(None, "--backend", "reference", frames=1), "--scheduler", address)
+    assert out.returncode == 2 and out.stderr.count("\n") == 1 and f"Dask scheduler at {address}" in out.stderr
+    assert "refused" in out.stderr

@@ -21,18 +21,18 @@ def visible_exrs(folder):
 
 
 def test_a_killed_bake_resumes_to_the_same_bytes_and_never_shows_a_partial_file(tmp_path, device):
-    args = bake_args(device, size=256, frames=40, fps=24.0)
-    whole = run_bake(tmp_path / "whole", *args)
-    assert whole.returncode == 0, whole.stderr
+    args = bake_args(device, size=256, frames=24, fps=24.0)
     out = tmp_path / "killed"
     command = [sys.executable, "-m", "whitecap.cli", "bake", str(out), *args]
+    # the uninterrupted bake runs beside the one that is killed: each spends most of its time starting up
+    whole = subprocess.Popen([*command[:4], str(tmp_path / "whole"), *args], stderr=subprocess.PIPE, text=True)
     checked: set = set()
     with subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as bake:
         deadline = time.monotonic() + 120
         while bake.poll() is None and time.monotonic() < deadline:
             for path in visible_exrs(out) if out.exists() else []:
                 if path not in checked:  # a file under its final name is always whole
-                    assert set(read(path)[0].channels) >= {"height", "foam"}
+                    assert set(read(path)[0].channels) >= {"displacement.Z", "foam"}
                     checked.add(path)
             if len(checked) >= 8:
                 bake.send_signal(signal.SIGKILL)
@@ -47,6 +47,8 @@ def test_a_killed_bake_resumes_to_the_same_bytes_and_never_shows_a_partial_file(
     listed = {f["name"] for r in manifest["frame_files"] for f in r["files"]}
     assert listed <= {p.name for p in visible_exrs(out)}
 
+    _, whole_errors = whole.communicate(timeout=120)
+    assert whole.returncode == 0, whole_errors
     again = run_bake(out, *args)
     assert again.returncode == 0, again.stderr
     assert tree(out) == tree(tmp_path / "whole")

@@ -9,8 +9,10 @@ warm-up there, never different bytes.
 
 import logging
 import math
+import socket
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from urllib.parse import urlsplit
 
 from whitecap.bake.files import BakeError
 from whitecap.bake.manifest import FrameRecord
@@ -47,6 +49,7 @@ def _client(workers: int, scheduler: str | None) -> Iterator:
             yield client
         return
     try:
+        _refused_at_once(scheduler)
         client = Client(scheduler, timeout=CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as error:
         raise BakeError(f"cannot reach the Dask scheduler at {scheduler}: {error}") from None
@@ -54,6 +57,20 @@ def _client(workers: int, scheduler: str | None) -> Iterator:
         yield client
     finally:
         client.close()
+
+
+def _refused_at_once(scheduler: str) -> None:
+    """Raise ConnectionRefusedError where nothing listens at a tcp:// address, without waiting out
+    Dask's connect timeout (it retries a refused connection until then); other schemes go to Dask."""
+    address = urlsplit(scheduler)
+    if address.scheme != "tcp" or address.hostname is None or address.port is None:
+        return
+    try:
+        socket.create_connection((address.hostname, address.port), timeout=CONNECT_TIMEOUT_S).close()
+    except ConnectionRefusedError:
+        raise
+    except OSError:
+        return  # unreachable some other way: Dask says how, after its timeout
 
 
 def _wait_for_a_worker(client) -> list[str]:

@@ -9,6 +9,7 @@ import numpy as np
 import OpenEXR
 
 from whitecap.bake.layout import Image
+from whitecap.bake.stages import NO_CLOCK, StageClock
 
 COMPRESSION = {
     "none": OpenEXR.NO_COMPRESSION,
@@ -25,24 +26,26 @@ COMPRESSION = {
 DTYPES = {"half": np.float16, "float": np.float32}
 
 
-def encode(image: Image, precision: str, compression: str) -> bytes:
+def encode(image: Image, precision: str, compression: str, clock: StageClock = NO_CLOCK) -> bytes:
     """The file's bytes: the same image, precision and compression always give the same bytes (OpenEXR
     compresses a file's chunks on its thread pool, which changes the speed, never the bytes)."""
     if OpenEXR.global_thread_count() == 0:
         OpenEXR.set_global_thread_count(len(os.sched_getaffinity(0)))
     dtype = DTYPES[precision]
     parts = []
-    for part in image.parts:
-        header = {"compression": COMPRESSION[compression], "type": OpenEXR.scanlineimage, **part.attributes}
-        channels = {name: np.ascontiguousarray(value, dtype=dtype) for name, value in part.channels.items()}
-        parts.append((part.name, header, channels))
-    if len(parts) == 1 and not parts[0][0]:
-        exr = OpenEXR.File(parts[0][1], parts[0][2])
-    else:
-        exr = OpenEXR.File([OpenEXR.Part(header, channels, name) for name, header, channels in parts])
-    stream = io.BytesIO()
-    exr.write(stream)
-    return stream.getvalue()
+    with clock("channels"):  # one plane per channel, out of the (N, N, 3) outputs
+        for part in image.parts:
+            header = {"compression": COMPRESSION[compression], "type": OpenEXR.scanlineimage, **part.attributes}
+            channels = {name: np.ascontiguousarray(value, dtype=dtype) for name, value in part.channels.items()}
+            parts.append((part.name, header, channels))
+    with clock("encode"):
+        if len(parts) == 1 and not parts[0][0]:
+            exr = OpenEXR.File(parts[0][1], parts[0][2])
+        else:
+            exr = OpenEXR.File([OpenEXR.Part(header, channels, name) for name, header, channels in parts])
+        stream = io.BytesIO()
+        exr.write(stream)
+        return stream.getvalue()
 
 
 @dataclass(frozen=True)

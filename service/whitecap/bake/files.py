@@ -9,6 +9,8 @@ import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
+from whitecap.bake.stages import NO_CLOCK, StageClock
+
 PARTIAL_DIR = ".whitecap-partial"
 LOCK_FILE = ".whitecap.lock"
 
@@ -52,11 +54,14 @@ class PartialFile:
     def target(self) -> Path:
         return self.folder / self.record.name
 
-    def commit(self) -> FileRecord:
-        """Rename into place: the file then either does not exist or holds all of its data."""
+    def commit(self, durable: bool = True) -> FileRecord:
+        """Rename into place: the file then either does not exist or holds all of its data. durable: also
+        fsync the folder, so that the name survives a crash; without, the caller fsyncs the folder (one
+        fsync for many files) before anything relies on the name."""
         try:
             os.replace(self.partial, self.target)
-            fsync_dir(self.target.parent)
+            if durable:
+                fsync_dir(self.target.parent)
         except OSError as error:
             self.discard()
             raise BakeError(describe_os_error(error, self.target)) from None
@@ -66,25 +71,37 @@ class PartialFile:
         self.partial.unlink(missing_ok=True)
 
 
-def write_partial(folder: Path, name: str, data: bytes) -> PartialFile:
+def write_partial(folder: Path, name: str, data: bytes, clock: StageClock = NO_CLOCK) -> PartialFile:
     target = folder / name
     partial = folder / PARTIAL_DIR / f"{name.replace('/', '__')}.{uuid.uuid4().hex}"
+    with clock("hash"):
+        digest = hashlib.sha256(data).hexdigest()
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         partial.parent.mkdir(exist_ok=True)
-        with open(partial, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
+        with open(partial, "wb", buffering=0) as f:
+            with clock("write"):
+                f.write(data)
+            with clock("fsync"):
+                os.fsync(f.fileno())
     except OSError as error:
         partial.unlink(missing_ok=True)
         raise BakeError(describe_os_error(error, target)) from None
-    return PartialFile(folder, partial, FileRecord(name, hashlib.sha256(data).hexdigest(), len(data)))
+    return PartialFile(folder, partial, FileRecord(name, digest, len(data)))
 
 
 def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
     """Write folder/name so that it either does not exist or holds all of data, never a part."""
     return write_partial(folder, name, data).commit()
+
+
+def fsync_dirs(folders: set[Path]) -> None:
+    """Make the names renamed into these folders durable; a failure names the folder."""
+    for folder in sorted(folders):
+        try:
+            fsync_dir(folder)
+        except OSError as error:
+            raise BakeError(describe_os_error(error, folder)) from None
 
 
 def fsync_dir(folder: Path) -> None:

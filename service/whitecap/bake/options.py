@@ -35,6 +35,8 @@ class BakeOptions(BaseModel):
     precision: Precision = "float"
     compression: Compression = "zip"
     backend: Backend = "opencl"
+    height_channel: bool = Field(False, description="whitecap layout: write height as a channel of its own "
+                                                    "also where displacement.Z holds the same values")
 
     @field_validator("outputs")
     @classmethod
@@ -47,6 +49,22 @@ class BakeOptions(BaseModel):
             raise ValueError(f"the blender layout has no file for {', '.join(extra)}; "
                              f"choose among height, {', '.join(BLENDER_OUTPUTS)}")
         return tuple(name for name in OUTPUTS if name in outputs)  # canonical order, no repeats
+
+    @field_validator("height_channel")
+    @classmethod
+    def _height_channel_in_its_layout(cls, height_channel: bool, info: ValidationInfo) -> bool:
+        if height_channel and info.data.get("layout") == "blender":
+            raise ValueError("the blender layout keeps height in its disp file's G channel; leave it off or "
+                             "choose the whitecap layout")
+        return height_channel
+
+    @property
+    def file_outputs(self) -> tuple[str, ...]:
+        """The outputs the files hold, and so the ones computed: height alone only where no
+        displacement.Z holds it already (or height_channel asks for it)."""
+        if "displacement" in self.outputs and not self.height_channel:
+            return tuple(name for name in self.outputs if name != "height")
+        return self.outputs
 
     def time(self, index: int) -> float:
         """t of frame `index` (0-based): start + index / fps, in float64."""

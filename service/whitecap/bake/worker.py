@@ -6,6 +6,7 @@ bytes never depend on where it was baked. Foam needs no coordination: its histor
 """
 
 import threading
+import time
 from collections import OrderedDict, deque
 from collections.abc import Iterable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -13,74 +14,106 @@ from pathlib import Path
 
 from whitecap import __version__
 from whitecap.bake.exr import encode
-from whitecap.bake.files import PartialFile, write_partial
+from whitecap.bake.files import PartialFile, fsync_dirs, write_partial
 from whitecap.bake.layout import frame_images
 from whitecap.bake.manifest import FrameRecord
 from whitecap.bake.options import BakeJob, BakeOptions, frame_number
-from whitecap.ocean import Ocean
+from whitecap.bake.stages import NO_CLOCK, StageClock
+from whitecap.ocean import Frame, Ocean
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 _KEPT_ENGINES = 2  # per worker process: a long-lived cluster serves one bake after another
-_FRAMES_IN_FLIGHT = 3  # frames being encoded and written (on two threads) while the next is computed
+_WRITERS = 3  # threads encoding, hashing, writing and fsyncing files while the next frame is computed
+_FRAMES_IN_FLIGHT = _WRITERS + 1
+SYNC_EVERY_S = 0.2  # files renamed into place get their folders fsynced, and are reported, this often
+
+Written = tuple[int, float, tuple[PartialFile, ...]]  # index, t, the frame's files not yet in place
 
 
-def device_label(ocean: Ocean) -> str:
-    runtime = getattr(ocean.backend, "runtime", None)
-    if runtime is None:
-        return f"{ocean.backend.name} (NumPy float64 on the host)"
-    info = runtime.info
-    return f"{info.name} ({info.platform}, {info.kind}, driver {runtime.driver})"
+class _Renamed:
+    """Frames whose files are renamed into place but whose folders are not fsynced yet: reported (and so
+    listed in the manifest) only once their names are durable, one folder fsync for many files."""
+
+    def __init__(self, clock: StageClock) -> None:
+        self.clock = clock
+        self.records: list[FrameRecord] = []
+        self.folders: set[Path] = set()
+        self.since = time.monotonic()
+
+    def add(self, written: Written) -> None:
+        index, t, partials = written
+        with self.clock("rename"):
+            files = tuple(p.commit(durable=False) for p in partials)
+        self.folders.update(p.target.parent for p in partials)
+        self.records.append(FrameRecord(index, frame_number(index), t, files))
+
+    def due(self) -> bool:
+        return time.monotonic() - self.since >= SYNC_EVERY_S
+
+    def durable(self) -> list[FrameRecord]:
+        with self.clock("folder fsync"):
+            fsync_dirs(self.folders)
+        done, self.records, self.folders, self.since = self.records, [], set(), time.monotonic()
+        return done
 
 
 class FrameBaker:
-    def __init__(self, job: BakeJob) -> None:
+    def __init__(self, job: BakeJob, clock: StageClock = NO_CLOCK) -> None:
         parameters = job.parameters
         self.parameters = parameters
         self.options = BakeOptions(frames=1, **parameters["bake"])
         sea, settings = SeaState(**parameters["sea"]), OceanSettings(**parameters["ocean"])
         self.ocean = Ocean.from_settings(sea, settings, backend=self.options.backend, device=job.device)
         self.folder = Path(job.out_dir)
-        self.device = device_label(self.ocean)
+        self.device = self.ocean.backend.identity()
+        self.clock = clock
 
     def bake(self, index: int) -> FrameRecord:
         return next(self.bake_many([index]))
 
+    def compute(self, index: int) -> Frame:
+        options = self.options
+        with self.clock("compute"):
+            return self.ocean.frame(options.time(index), options.outputs, index=index,
+                                    half=options.precision == "half")
+
     def bake_many(self, indices: Iterable[int]) -> Iterator[FrameRecord]:
-        """Records in the order of indices, each once its files are in place. Frame i + 1 is computed
-        while earlier frames are encoded and written on other threads (EXR compression, file writes
-        and the OpenCL queue all run outside the GIL); files are renamed into place here, in order, so
-        that a failure leaves exactly the frames before it."""
-        pending: deque[Future[tuple[int, float, tuple[PartialFile, ...]]]] = deque()
-
-        def finish() -> FrameRecord:
-            index, t, partials = pending.popleft().result()
-            return FrameRecord(index, frame_number(index), t, tuple(p.commit() for p in partials))
-
-        with ThreadPoolExecutor(_FRAMES_IN_FLIGHT - 1, thread_name_prefix="whitecap-bake-write") as writer:
+        """Records in the order of indices, each once its files are in place for good. Frame i + 1 is
+        computed while earlier frames are encoded, hashed, written and fsynced on other threads (EXR
+        compression, hashing, file writes and the OpenCL queue all run outside the GIL); files are
+        renamed into place here, in order, and their folders fsynced every SYNC_EVERY_S, so that a
+        failure leaves exactly the frames before it, and every frame reported survives a crash."""
+        pending: deque[Future[Written]] = deque()
+        renamed = _Renamed(self.clock)
+        with ThreadPoolExecutor(_WRITERS, thread_name_prefix="whitecap-bake-write") as writer:
             try:
                 for index in indices:
-                    options = self.options
-                    t = options.time(index)
-                    frame = self.ocean.frame(t, options.outputs, index=index, half=options.precision == "half")
-                    pending.append(writer.submit(self._write, frame, index, t))
-                    while len(pending) >= _FRAMES_IN_FLIGHT:
-                        yield finish()
+                    pending.append(writer.submit(self._write, self.compute(index), index))
+                    while len(pending) >= _FRAMES_IN_FLIGHT or (pending and pending[0].done()):
+                        renamed.add(pending.popleft().result())
+                        if renamed.due():
+                            yield from renamed.durable()
                 while pending:
-                    yield finish()
+                    renamed.add(pending.popleft().result())
+                yield from renamed.durable()
+            except Exception:
+                yield from renamed.durable()  # the frames before the failure, then the failure
+                raise
             finally:
                 for future in pending:
                     if not future.cancel() and future.exception() is None:
                         for partial in future.result()[2]:
                             partial.discard()
 
-    def _write(self, frame, index: int, t: float) -> tuple[int, float, tuple[PartialFile, ...]]:
+    def _write(self, frame: Frame, index: int) -> Written:
         options = self.options
         partials = tuple(
-            write_partial(self.folder, image.path, encode(image, options.precision, options.compression))
+            write_partial(self.folder, image.path, encode(image, options.precision, options.compression, self.clock),
+                          self.clock)
             for image in frame_images(frame, options, self.parameters, __version__)
         )
-        return index, t, partials
+        return index, frame.t, partials
 
     def close(self) -> None:
         self.ocean.close()
