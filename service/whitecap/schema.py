@@ -2,6 +2,7 @@
 and its code on the wire. The kernels get the bits as -D defines (kernel_defines), the host and the
 service their layouts, /v1/info and the stream publish them to clients."""
 
+import struct
 from dataclasses import dataclass
 
 
@@ -43,3 +44,63 @@ def published() -> list[dict[str, object]]:
     """The outputs as /v1/info and the stream's hello give them to clients."""
     return [{"name": s.name, "components": s.components, "code": s.code, "bit": s.bit, "meaning": s.meaning}
             for s in SPECS]
+
+
+# The wire (clients/PROTOCOL.md, clients/SHM.md): magic, codes and layouts, little-endian, each layout a
+# sequence of (field, type) in the documents' own type names, packed in order.
+WIRE_TYPES = {"u8": "B", "u16": "H", "u32": "I", "u64": "Q", "f64": "d", "char": "s"}
+
+STREAM_MAGIC = b"WCF1"
+STREAM_DTYPES = {"f32": 0, "f16": 1}
+STREAM_ALIGN = 8  # every payload offset of a frame message is a multiple of this
+STREAM_HEADER = (("magic", "char[4]"), ("header_bytes", "u16"), ("entries", "u16"), ("frame", "u64"), ("t", "f64"),
+                 ("sea_version", "u32"), ("lod", "u8"), ("zero", "u8[3]"))
+STREAM_ENTRY = (("channel", "u8"), ("cascade", "u8"), ("components", "u8"), ("dtype", "u8"), ("width", "u16"),
+                ("height", "u16"), ("offset", "u32"), ("bytes", "u32"))
+
+SHM_MAGIC = b"WHITECAP"
+SHM_VERSION = 1
+SHM_DTYPES = {"f32": 1}
+SHM_FLAGS = {"closed": 1}
+SHM_HEADER = (("magic", "char[8]"), ("version", "u32"), ("header_bytes", "u32"), ("slot_count", "u32"),
+              ("entry_count", "u32"), ("size", "u32"), ("cascade_count", "u32"), ("slot_bytes", "u64"),
+              ("published", "u64"), ("sea_version", "u32"), ("flags", "u32"), ("patches", "f64[4]"),
+              ("writer_pid", "u32"), ("reserved", "u8[36]"))
+SHM_ENTRY = (("name", "char[12]"), ("cascade", "u32"), ("components", "u32"), ("dtype", "u32"), ("offset", "u64"),
+             ("nbytes", "u64"))
+SHM_SLOT = (("seq", "u64"), ("frame", "u64"), ("t", "f64"), ("sea_version", "u32"), ("checksum", "u32"),
+            ("wall_time", "f64"), ("reserved", "u8[24]"))
+
+Layout = tuple[tuple[str, str], ...]
+
+
+def _count(kind: str) -> tuple[str, int]:
+    base, _, count = kind.partition("[")
+    return base, int(count.rstrip("]") or 1)
+
+
+def offsets(layout: Layout) -> list[tuple[int, str, str]]:
+    """(offset, field, type) of each field, packed in order without padding."""
+    out, at = [], 0
+    for name, kind in layout:
+        out.append((at, name, kind))
+        base, count = _count(kind)
+        at += count * (1 if base == "char" else struct.calcsize(WIRE_TYPES[base]))
+    return out
+
+
+def struct_format(layout: Layout) -> str:
+    """The layout as a little-endian `struct` format; fields named zero or reserved are padding."""
+    parts = []
+    for name, kind in layout:
+        base, count = _count(kind)
+        code = "x" if name in ("zero", "reserved") else WIRE_TYPES[base]
+        parts.append(f"{count}{code}" if count > 1 or base == "char" else code)
+    return "<" + "".join(parts)
+
+
+def published_wire() -> dict[str, object]:
+    """The stream's codes, as the hello gives them to clients (channel codes are published())."""
+    return {"magic": STREAM_MAGIC.decode(), "dtypes": dict(STREAM_DTYPES), "align": STREAM_ALIGN,
+            "header_bytes": struct.calcsize(struct_format(STREAM_HEADER)),
+            "entry_bytes": struct.calcsize(struct_format(STREAM_ENTRY))}

@@ -10,9 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from projgrid_vectors import case_camera, expected, vectors
+
 from whitecap.render.camera import Camera
 from whitecap.render.projgrid import Bounds, projected_grid, unproject
-from whitecap.render.vectors import case_camera, expected, vectors
 
 HERE = Path(__file__).resolve().parent
 VECTORS = HERE / "projected_grid_vectors.json"

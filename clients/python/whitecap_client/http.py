@@ -50,8 +50,8 @@ class Client:
             try:
                 body = response.json()
             except ValueError:
-                body = {"error": response.text}
-            raise WhitecapError.of(body, response.status_code)
+                body = {"error": response.text[:300]}
+            raise WhitecapError.of(body, response.status_code, f"{method} {path}")
         return response
 
     def health(self) -> dict:

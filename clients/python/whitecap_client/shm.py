@@ -13,10 +13,10 @@ import numpy as np
 
 MAGIC = b"WHITECAP"
 VERSION = 1
-HEADER = struct.Struct("<8sIIIIIIQQII4dI")  # up to writer_pid; the header block is 128 bytes
+HEADER = struct.Struct("<8sIIIIIIQQII4dI36x")  # the header block: 128 bytes
 ENTRY = struct.Struct("<12sIIIQQ")  # name, cascade, components, dtype, offset, nbytes: 40 bytes
-SLOT = struct.Struct("<QQdIId")  # seq, frame, t, sea_version, checksum, wall_time; the slot header is 64 bytes
-SLOT_HEADER = 64
+SLOT = struct.Struct("<QQdIId24x")  # seq, frame, t, sea_version, checksum, wall_time: 64 bytes
+SLOT_HEADER = SLOT.size
 PUBLISHED_AT = 40
 FLAGS_AT = 52
 FLAG_CLOSED = 1
@@ -64,7 +64,7 @@ class ShmReader:
         self.patches = tuple(patches[: self.cascade_count])
         self.entries = []
         for i in range(entry_count):
-            raw, cascade, components, _, offset, nbytes = ENTRY.unpack_from(self.mem, 128 + i * ENTRY.size)
+            raw, cascade, components, _, offset, nbytes = ENTRY.unpack_from(self.mem, HEADER.size + i * ENTRY.size)
             self.entries.append((raw.rstrip(b"\0").decode(), cascade, components, offset - SLOT_HEADER, nbytes))
 
     @property

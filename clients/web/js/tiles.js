@@ -16,13 +16,10 @@ const HALF = (() => {
   return table;
 })();
 
-export const COMPONENTS = { height: 1, displacement: 3, normal: 3, jacobian: 1, foam: 1 };
-export const CHANNELS = ['height', 'displacement', 'normal', 'jacobian', 'foam'];  // the service's order
-
 // A tile: {channel, cascade, width, height, components, dtype: 'f16'|'f32', data: Uint16Array|Float32Array}
-export function makeTile(channel, cascade, width, height, dtype, buffer, offset, bytes) {
+export function makeTile(channel, cascade, width, height, components, dtype, buffer, offset, bytes) {
   const data = dtype === 'f16' ? new Uint16Array(buffer, offset, bytes / 2) : new Float32Array(buffer, offset, bytes / 4);
-  return { channel, cascade, width, height, components: COMPONENTS[channel], dtype, data };
+  return { channel, cascade, width, height, components, dtype, data };
 }
 
 export function valueAt(tile, index) {

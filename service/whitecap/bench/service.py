@@ -1,5 +1,5 @@
 """A real `whitecap serve` on a free 127.0.0.1 port for the bench's throughput and load runs, and the
-WebSocket subscribers that measure it (loopback only, bounded in time)."""
+WebSocket subscribers (whitecap_client's) that measure it (loopback only, bounded in time)."""
 
 import asyncio
 import json
@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+from whitecap_client import AsyncStream
 
 from whitecap.config import OceanConfig
 from whitecap.server.process import READY_SECONDS, ServiceProcess
@@ -91,35 +92,26 @@ async def subscribe(url: str, subscription: dict, offset: float, window: Window,
                     first_frame_timeout: float = READY_SECONDS) -> None:
     """One WebSocket subscriber, reading every message until the window closes; counts the frames that
     arrive inside it, with their latency."""
-    from websockets.asyncio.client import connect
-
-    from whitecap.server.stream import FRAME_HEADER
-
     first = True
     give_up = time.monotonic() + first_frame_timeout
     try:
-        async with connect(url, max_size=None, open_timeout=30, compression=None) as ws:
-            json.loads(await ws.recv())  # hello
-            await ws.send(json.dumps({"type": "subscribe", **subscription}))
+        async with AsyncStream(url, timeout=30.0, **subscription) as stream:
             while not window.closed.is_set():
                 if first and time.monotonic() > give_up:
                     raise TimeoutError(f"no frame within {first_frame_timeout:.0f} s")
                 try:
-                    message = await asyncio.wait_for(ws.recv(), timeout=0.25)
+                    message = await stream.recv_message(timeout=0.25)
                 except TimeoutError:
                     continue
                 now = time.monotonic()
-                if isinstance(message, str):
-                    reply = json.loads(message)
-                    if reply.get("type") == "error":
-                        raise RuntimeError(reply.get("error", message))
+                if isinstance(message, dict):  # an event; an error event raised
                     continue
                 if first:
                     first = False
                     window.arrived()
                 elif window.counts(now):
                     reception.frames += 1
-                    reception.latencies.append(now + offset - FRAME_HEADER.unpack_from(message)[4])
+                    reception.latencies.append(now + offset - stream.wire.header(message).t)
     except Exception as error:  # a refused or dropped connection is a result, not a crash of the bench
         reception.errors.append(f"{type(error).__name__}: {error}")
         if first:

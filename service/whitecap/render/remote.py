@@ -1,9 +1,11 @@
-"""A scene from a running service: /v1/info for the cascades and the sea, /v1/tiles for the arrays."""
+"""A scene from a running service, through whitecap_client: /v1/info for the cascades and the sea,
+/v1/tiles for the arrays."""
 
-import io
 from urllib.parse import urlsplit
 
+import httpx
 import numpy as np
+import whitecap_client
 
 from whitecap.errors import WhitecapError
 from whitecap.render.scene import CHANNELS, CascadeTiles, Scene, wind_for
@@ -12,23 +14,21 @@ TIMEOUT = 60.0
 
 
 def scene_from_service(url: str, t: float | None) -> Scene:
-    import httpx
-
     base = service_url(url)
     try:
-        with httpx.Client(base_url=base, timeout=TIMEOUT) as client:
-            info = _json(client.get("/v1/info"))
+        with whitecap_client.Client(base, timeout=TIMEOUT) as client:
+            info = client.info()
             if t is None:
-                t = float(_json(client.get("/v1/clock"))["t"])
-            cascades = []
-            for cascade in info["cascades"]:
-                arrays = {name: _tile(client, name, cascade["index"], t) for name in CHANNELS}
-                cascades.append(CascadeTiles(float(cascade["patch"]), **arrays))
+                t = float(client.clock()["t"])
+            cascades = tuple(CascadeTiles(float(cascade["patch"]), **{
+                name: _tile(client, name, cascade["index"], t) for name in CHANNELS}) for cascade in info["cascades"])
     except httpx.TransportError as error:
         raise WhitecapError("service", f"cannot reach the service at {base}: {_reason(error)}") from None
+    except whitecap_client.WhitecapError as error:
+        raise WhitecapError("service", f"{error.request} answered {error.status}: {error.message}") from None
     sea = info["config"]["sea"]
     hs = float(info["report"]["hs_grid"])
-    return Scene(float(t), tuple(cascades), wind_for(sea.get("wind_speed"), hs), float(sea.get("wind_direction") or 0.0),
+    return Scene(float(t), cascades, wind_for(sea.get("wind_speed"), hs), float(sea.get("wind_direction") or 0.0),
                  sea.get("depth"), hs)
 
 
@@ -48,23 +48,5 @@ def _reason(error: Exception) -> str:
     return text
 
 
-def _json(response) -> dict:
-    if response.status_code != 200:
-        path = response.request.url.path
-        raise WhitecapError("service", f"{path} answered {response.status_code}: {_error(response)}")
-    return response.json()
-
-
-def _error(response) -> str:
-    try:
-        return str(response.json().get("error", response.text[:200]))
-    except ValueError:
-        return response.text[:200]
-
-
-def _tile(client, channel: str, cascade: int, t: float) -> np.ndarray:
-    response = client.get(f"/v1/tiles/{channel}", params={"t": repr(t), "format": "npy", "dtype": "f32", "cascade": cascade})
-    if response.status_code != 200:
-        raise WhitecapError("service", f"tile {channel} of cascade {cascade} answered {response.status_code}: "
-                                       f"{_error(response)}")
-    return np.load(io.BytesIO(response.content), allow_pickle=False).astype(float)
+def _tile(client: whitecap_client.Client, channel: str, cascade: int, t: float) -> np.ndarray:
+    return client.tile(channel, t=t, dtype="f32", cascade=cascade).array.astype(float)

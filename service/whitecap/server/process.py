@@ -1,4 +1,5 @@
-"""`whitecap serve` as a child process on a free loopback port: for tests, benchmarks and replicas."""
+"""`whitecap serve` as a child process on a free loopback port: the service `whitecap bench` loads and
+streams from (whitecap.bench.service); the tests start theirs with it too."""
 
 import os
 import signal

@@ -9,6 +9,7 @@ from pydantic import ValidationError
 from starlette.websockets import WebSocketDisconnect
 
 from whitecap.errors import WhitecapError
+from whitecap.schema import published, published_wire
 from whitecap.server.errors import error_body, from_validation
 from whitecap.server.loop import Subscriber
 from whitecap.server.service import Service
@@ -42,7 +43,7 @@ def _hello(service: Service) -> dict:
     return {"type": "hello", "protocol": PROTOCOL_VERSION, "size": service.sim.size,
             "patches": list(service.sim.ocean().patches), "sea_version": service.sim.sea_version,
             "config_id": service.config_id(), "max_rate": service.limits.max_rate,
-            "frame_header_bytes": FRAME_HEADER.size}
+            "frame_header_bytes": FRAME_HEADER.size, "outputs": published(), "wire": published_wire()}
 
 
 async def _pump(websocket: WebSocket, mailbox: Mailbox) -> None:

@@ -1,6 +1,6 @@
 """Shared test vectors of the projected grid: cameras and bounds in, matrices and corners out, written
 by this module and checked by both tests/render/test_render_projgrid.py and the JavaScript twin
-(tests/render/check_projgrid.mjs). Regenerate: python -m whitecap.render.vectors tests/render/projected_grid_vectors.json"""
+(tests/render/check_projgrid.mjs). Regenerate: python tests/render/projgrid_vectors.py tests/render/projected_grid_vectors.json"""
 
 import json
 import sys
