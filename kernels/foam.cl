@@ -1,63 +1,57 @@
 /* Foam from the folding of the whole surface (MATH.md §Foam, whitecap/foam.py): every cascade's strain
-   summed at cascade 0's grid points, its Jacobian's breaking source held by the history with decay.
-   strain: 4 planes of N * N floats over cascade 0's grid, A = sum tx.x - 1, B = sum ty.y - 1,
-   C = sum tx.y, D = sum ty.x (the tangents' horizontal parts, normals.cl). */
-#include "complex.h"
+   summed at cascade 0's grid points (foam.h), its Jacobian's breaking source held by the history with decay. */
+#include "evolve.h"
+#include "foam.h"
+#include "normals.h"
 
-/* One real field of planes at a grid point, or 0 where the slot is absent (one lane). */
-inline float field_value(__global const cfloat* planes, __constant int* slots, int code, int iy, int ix) {
-    int slot = slots[code];
-    if (slot < 0) return 0.0f;
-    size_t at = ((size_t)(slot >> 1) * WC_N + (iy & (WC_N - 1))) * WC_N + (ix & (WC_N - 1));
-    return ((__global const float*)planes)[2 * at + (slot & 1)];
+/* (A, B, C, D) of one cascade at its texels (iy, ix) and (iy, ix + 1): the horizontal part of the
+   displacement's gradient (normals.h), which the lanes of one evaluation hold side by side. */
+inline void strain_pair(__global const float* fields, __constant int* slots, int iy, int ix, float chop,
+                        float spacing, int spectral, float4* at, float4* next) {
+    gradient g = surface_gradient(fields, slots, iy, ix, chop, spacing, spectral);
+#if WC_LANES == 1
+    gradient h = surface_gradient(fields, slots, iy, (ix + 1) & (WC_N - 1), chop, spacing, spectral);
+    *at = g.scale * (float4)(g.dx.x, g.dy.y, g.dx.y, g.dy.x);
+    *next = h.scale * (float4)(h.dx.x, h.dy.y, h.dx.y, h.dy.x);
+#else
+    *at = g.scale * (float4)(g.dx.x.s0, g.dy.y.s0, g.dx.y.s0, g.dy.x.s0);
+    *next = g.scale * (float4)(g.dx.x.s1, g.dy.y.s1, g.dx.y.s1, g.dy.x.s1);
+#endif
 }
 
-/* (tx.x - 1, ty.y - 1, tx.y, ty.x) of one cascade at its own grid point (iy, ix). */
-inline float4 strain_at(__global const cfloat* planes, __constant int* slots, int iy, int ix, float chop,
-                        float spacing, int spectral) {
-    if (spectral) {
-        float dxy = field_value(planes, slots, 7, iy, ix);
-        return chop * (float4)(field_value(planes, slots, 5, iy, ix), field_value(planes, slots, 6, iy, ix), dxy, dxy);
-    }
-    float scale = 0.5f * chop / spacing;
-    return scale * (float4)(field_value(planes, slots, 1, iy, ix + 1) - field_value(planes, slots, 1, iy, ix - 1),
-                            field_value(planes, slots, 2, iy + 1, ix) - field_value(planes, slots, 2, iy - 1, ix),
-                            field_value(planes, slots, 2, iy, ix + 1) - field_value(planes, slots, 2, iy, ix - 1),
-                            field_value(planes, slots, 1, iy + 1, ix) - field_value(planes, slots, 1, iy - 1, ix));
-}
-
-/* This cascade's strain, bilinear at cascade 0's grid point (ix, iy) = its texel (ix, iy) * ratio
-   (ratio = patch_0 / patch_c; exactly 1 for cascade 0), written (first) or added into strain.
-   Global size (N, N). */
-__kernel void add_cascade_strain(__global const cfloat* planes, __constant int* slots, const float chop,
-                                 const float spacing, const int spectral, const double ratio, const int first,
-                                 __global float* strain) {
-    int ix = get_global_id(0), iy = get_global_id(1), mask = WC_N - 1;
-    double u = fmod(ix * ratio, (double)WC_N), v = fmod(iy * ratio, (double)WC_N);
+/* One cascade's strain, bilinear at cascade 0's grid point (ix, iy) = its texel (ix, iy) * ratio (exactly
+   the texel for cascade 0). */
+inline float4 cascade_strain(__global const float* fields, __constant int* slots, cascade_grid grid, int ix, int iy,
+                             float chop, int spectral) {
+    int mask = WC_N - 1;
+    double u = fmod(ix * grid.ratio, (double)WC_N), v = fmod(iy * grid.ratio, (double)WC_N);
     int i0 = (int)u, j0 = (int)v;
     float fu = (float)(u - i0), fv = (float)(v - j0);
-    float4 top = mix(strain_at(planes, slots, j0, i0, chop, spacing, spectral),
-                     strain_at(planes, slots, j0, (i0 + 1) & mask, chop, spacing, spectral), fu);
-    float4 bottom = mix(strain_at(planes, slots, (j0 + 1) & mask, i0, chop, spacing, spectral),
-                        strain_at(planes, slots, (j0 + 1) & mask, (i0 + 1) & mask, chop, spacing, spectral), fu);
-    float4 s = mix(top, bottom, fv);
+    float4 a, b, c, d;
+    strain_pair(fields, slots, j0, i0, chop, grid.spacing, spectral, &a, &b);
+    strain_pair(fields, slots, (j0 + 1) & mask, i0, chop, grid.spacing, spectral, &c, &d);
+    return mix(mix(a, b, fu), mix(c, d, fu), fv);
+}
+
+/* The strain of cascades first ... first + count - 1 (fields: theirs, cascade_stride floats apart),
+   summed finest first into strain, added to what it holds unless `fresh`. Global size (N, N). */
+__kernel void summed_strain(__global const float* fields, const int cascade_stride, __constant cascade_grid* grids,
+                            const int first, const int count, __constant int* slots, const float chop,
+                            const int spectral, const int fresh, __global float* strain) {
+    int ix = get_global_id(0), iy = get_global_id(1);
     size_t i = (size_t)iy * WC_N + ix, plane = (size_t)WC_N * WC_N;
-    if (!first) s += (float4)(strain[i], strain[i + plane], strain[i + 2 * plane], strain[i + 3 * plane]);
+    float4 s = fresh ? (float4)(0.0f)
+                     : (float4)(strain[i], strain[i + plane], strain[i + 2 * plane], strain[i + 3 * plane]);
+    for (int c = count - 1; c >= 0; --c) {
+        __global const float* own = fields + (size_t)c * cascade_stride;
+        float4 here = cascade_strain(own, slots, grids[first + c], ix, iy, chop, spectral);
+        s = (fresh && c == count - 1) ? here : here + s;
+    }
     strain[i] = s.x;
     strain[i + plane] = s.y;
     strain[i + 2 * plane] = s.z;
     strain[i + 3 * plane] = s.w;
 }
-
-/* J = (1 + A)(1 + B) - C D of the whole surface at lanes i ... */
-inline real whole_jacobian(__global const float* strain, int i) {
-    size_t plane = (size_t)WC_N * WC_N;
-    real a = vload_real(0, strain + i), b = vload_real(0, strain + plane + i);
-    return (1.0f + a) * (1.0f + b) - vload_real(0, strain + 2 * plane + i) * vload_real(0, strain + 3 * plane + i);
-}
-
-/* range = (threshold, ramp): 0 above the threshold, 1 from ramp below it. */
-inline real breaking(real jacobian, float2 range) { return clamp((range.x - jacobian) / range.y, 0.0f, 1.0f); }
 
 /* modes[c]: 0 skip, 1 continue F = max(a F, s), 2 restart F = s. Global size (N / WC_LANES, N). */
 __kernel void accumulate_foam(__global const float* strain, const float2 range, const float decay, const int2 modes,

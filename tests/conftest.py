@@ -1,6 +1,6 @@
 """Every test that takes `device` runs on every usable OpenCL device (restrict with
 WHITECAP_TEST_DEVICES=0:0,1:0). The kernel tests (STRATEGY_TESTS) run there with each FFT strategy the device
-can run: groups everywhere, lanes on CPUs (whitecap.opencl.fft_strategy); the service, bake, bench and
+can run: groups everywhere, lanes on CPUs (whitecap.strategies); the service, bake, bench and
 renderer tests over them run once per device, on its default strategy.
 
 Tiers (pyproject's addopts run the fast one alone): `-m stress` the slow tests, marked in their modules or
@@ -12,8 +12,8 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
-from whitecap.opencl import lanes_local_memory
 from whitecap.runtime import list_devices
+from whitecap.strategies import runnable_strategies
 
 LARGEST_TESTED_SIZE = 2048
 
@@ -47,13 +47,7 @@ def opencl_devices() -> list:
 DEVICES = opencl_devices()
 
 
-def strategies(info) -> tuple[str, ...]:
-    """groups everywhere; lanes on a CPU whose local memory holds the largest tested grid's lines."""
-    lanes = info.kind == "cpu" and lanes_local_memory(LARGEST_TESTED_SIZE) <= info.device.local_mem_size
-    return ("lanes", "groups") if lanes else ("groups",)
-
-
-DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in strategies(d)]
+DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in runnable_strategies(d, LARGEST_TESTED_SIZE)]
 
 
 @pytest.fixture(params=[d.index for d in DEVICES] or [None], ids=[d.index for d in DEVICES] or ["no-device"])

@@ -7,8 +7,9 @@ import pytest
 
 from helpers import rms_angle_degrees, rms_relative
 from whitecap.ocean import Ocean
-from whitecap.opencl import LANES, fft_strategy, packed_h0
+from whitecap import opencl
 from whitecap.runtime import choose_device
+from whitecap.strategies import LANES, STRATEGIES, choose_strategy, packed_h0, runnable_strategies
 from whitecap.sea import SeaState
 from whitecap.settings import OUTPUTS, FoamSettings
 
@@ -104,28 +105,50 @@ def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
     _, cl = pair(device, SEAS["jonswap"])
     before = cl.backend.launches
     cl.frame(1.0, ("height",))
-    fused = cl.backend.strategy == "lanes"  # the last FFT pass writes the height itself
+    fused = cl.backend.strategy.name == "lanes"  # the last FFT pass writes the height itself
     assert cl.backend.launches - before == (2 if fused else 3)
     before = cl.backend.launches
     cl.frame(1.0, ("height", "normal"))
     assert cl.backend.launches - before == 3
-    assert cl.backend._packing(("h",))[0].planes == 1
+    assert cl.backend._packing(("h",)).packing.planes == 1
 
 
 def test_the_strategy_follows_the_device_and_the_environment(device, monkeypatch):
     info, _ = choose_device(device)
     chosen = os.environ["WHITECAP_FFT"]
-    assert fft_strategy(info, 256) == chosen
+    assert choose_strategy(info, 256).name == chosen
     monkeypatch.delenv("WHITECAP_FFT")
-    assert fft_strategy(info, 256) == ("lanes" if info.kind == "cpu" else "groups")
-    assert fft_strategy(info, 256, "groups") == "groups"
-    too_big = 2 * info.device.local_mem_size // (2 * LANES * 8)
-    assert fft_strategy(info, too_big) == "groups"
-    with pytest.raises(ValueError, match="needs .* bytes of local memory"):
-        fft_strategy(info, too_big, "lanes")
+    assert choose_strategy(info, 256).name == ("lanes" if info.kind == "cpu" else "groups")
+    assert choose_strategy(info, 256, "groups").name == "groups"
+    assert runnable_strategies(info, 256)[0] == choose_strategy(info, 256).name
     monkeypatch.setenv("WHITECAP_FFT", "radix-3")
     with pytest.raises(ValueError, match="WHITECAP_FFT must be one of groups, lanes"):
-        fft_strategy(info, 256)
+        choose_strategy(info, 256)
+
+
+def test_a_strategy_whose_kernels_outgrow_local_memory_is_not_chosen(device, monkeypatch):
+    info, _ = choose_device(device)
+    lanes = STRATEGIES["lanes"](info, 256)
+    per_line = max(lanes.local_memory().values()) // 256  # as the built kernels report it
+    too_big = 1 << (info.device.local_mem_size // per_line).bit_length()
+    assert max(STRATEGIES["lanes"](info, too_big).local_memory().values()) > info.device.local_mem_size
+    monkeypatch.delenv("WHITECAP_FFT")
+    assert choose_strategy(info, too_big).name == "groups"
+    with pytest.raises(ValueError, match="needs .* bytes of local memory"):
+        choose_strategy(info, too_big, "lanes")
+
+
+@pytest.mark.parametrize("outputs", [OUTPUTS, ("height",), ("normal", "foam")])
+def test_cascades_in_batches_are_the_same_bits_as_in_one_launch(device, monkeypatch, outputs):
+    _, whole = pair(device, SEAS["jonswap"], cascades=3, size=32)
+    monkeypatch.setattr(opencl, "BATCH_BYTES", 1)  # one cascade per launch
+    _, batched = pair(device, SEAS["jonswap"], cascades=3, size=32)
+    assert (whole.backend.batch, batched.backend.batch) == (3, 1)
+    for cascades in ((0, 1, 2), (1, 2), (0, 2)):
+        a, b = whole.frame(2.0, outputs, cascades), batched.frame(2.0, outputs, cascades)
+        for i, c in enumerate(cascades):
+            for name in outputs:
+                assert np.array_equal(a.cascades[i][name], b.cascades[i][name]), (c, name)
 
 
 def test_a_returned_frame_is_not_overwritten_by_the_next(device):

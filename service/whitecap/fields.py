@@ -3,7 +3,7 @@
 Every field is real, so two of them ride one complex inverse FFT as A + iB (MATH.md §Displacement). A plane that
 holds one field alone has a Hermitian spectrum, which the lanes FFT transforms at about half cost
 (kernels/fft_lanes.cl): the height has a plane to itself, so that a height-only frame is the cheapest.
-Each multiplier is one of eight basis terms of k (kernels/evolve.cl, multiplier_basis), real or
+Each multiplier is one of eight basis terms of k (kernels/evolve.h, multiplier_basis), real or
 imaginary; a plane's complex multiplier M_A + i M_B is a weight pair over that basis.
 """
 

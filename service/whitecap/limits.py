@@ -1,6 +1,6 @@
 """The range of simulation time every entry point accepts (tiles, queries, the clock, the stream, frames).
 
-The phase omega t is folded to [-pi, pi] in double precision (kernels/evolve.cl, reference.reduced_phase)
+The phase omega t is folded to [-pi, pi] in double precision (kernels/evolve.h, reference.reduced_phase)
 by a rounding that is exact only while |omega t / 2 pi| < 2^52. The fastest wave the settings allow is
 the capillary corner mode of the finest grid (N = 4096 on a 0.01 m patch: k = sqrt(2) pi N / L, about
 1.8e6 rad/m, omega about 2.1e7 rad/s), which reaches 2^52 turns at t = 1.34e9 s; T_MAX keeps a margin

@@ -2,8 +2,8 @@
 
 import math
 import os
-import sys
 import threading
+import weakref
 from dataclasses import dataclass
 from functools import cached_property
 from importlib import resources
@@ -12,21 +12,9 @@ from pathlib import Path
 import numpy as np
 import pyopencl as cl
 
-_STAGES = ("normals.cl", "foam.cl", "surface.cl")
-# The sources of each FFT strategy's program (whitecap.opencl.fft_strategy).
-PROGRAM_SOURCES = {"groups": ("evolve.cl", "fft_groups.cl", *_STAGES), "lanes": ("evolve.cl", "fft_lanes.cl", *_STAGES)}
-HOST_MEMORY_KEPT = 6  # recycled output blocks per size
-KERNEL_SOURCES = tuple(dict.fromkeys(name for sources in PROGRAM_SOURCES.values() for name in sources))
+from whitecap.errors import KernelBuildError, NoDeviceError
 
-
-class NoDeviceError(RuntimeError):
-    pass
-
-
-class KernelBuildError(RuntimeError):
-    def __init__(self, files: tuple[str, ...], options: list[str], log: str) -> None:
-        super().__init__(f"building {', '.join(files)} with {' '.join(options)} failed:\n{log}")
-        self.files, self.options, self.log = files, options, log
+HOST_MEMORY_KEPT = 6  # free output blocks kept per size for reuse
 
 
 def kernel_dir() -> Path:
@@ -130,6 +118,58 @@ def _device_context(info: DeviceInfo) -> _DeviceContext:
         return _CONTEXTS[info.index]
 
 
+def build_program(info: DeviceInfo, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
+    """The program built from the kernel files (joined; each also builds alone) with the defines, once per
+    device for the process."""
+    shared = _device_context(info)
+    key = (sources, tuple(sorted(defines.items())))
+    with shared.lock:
+        if key not in shared.programs:
+            shared.programs[key] = _build(shared.context, sources, defines)
+        return shared.programs[key]
+
+
+def _build(context: cl.Context, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
+    folder = kernel_dir()
+    source = "\n".join((folder / name).read_text() for name in sources)
+    options = [f"-I{folder}", *(f"-D{k}={v}" for k, v in sorted(defines.items()))]
+    cache = cache_dir()
+    cache.mkdir(parents=True, exist_ok=True)
+    try:
+        return cl.Program(context, source).build(options=options, cache_dir=str(cache))
+    except cl.RuntimeError as error:
+        raise KernelBuildError(sources, options, str(error)) from None
+
+
+class HostMemory:
+    """Aligned host blocks lent to the arrays a frame returns. Each loan is a fresh memoryview over a block,
+    the base of every array made from it (views of views included); the block comes back for reuse when
+    the last of them is gone (weakref.finalize on the loan), never while one is alive. Reuse spares a fresh
+    allocation's page faults and zeroing."""
+
+    def __init__(self, align: int, kept: int = HOST_MEMORY_KEPT) -> None:
+        self.align, self.kept = align, kept
+        self._free: dict[int, list[np.ndarray]] = {}  # nbytes: blocks no array holds
+
+    def lend(self, shape: tuple[int, ...], dtype: type) -> np.ndarray:
+        nbytes = np.dtype(dtype).itemsize * math.prod(shape)
+        free = self._free.setdefault(nbytes, [])
+        try:
+            block = free.pop()
+        except IndexError:
+            block = np.empty(nbytes + self.align, np.uint8)
+        start = -block.ctypes.data % self.align
+        array = np.frombuffer(memoryview(block)[start:start + nbytes], dtype)
+        loan = array.base  # numpy's own memoryview, under every array made from this one
+        weakref.finalize(loan, self._give_back, nbytes, block).atexit = False
+        return array.reshape(shape)
+
+    def _give_back(self, nbytes: int, block: np.ndarray) -> None:
+        free = self._free.setdefault(nbytes, [])
+        if len(free) < self.kept:
+            free.append(block)
+
+
 class Runtime:
     """One in-order queue of its own on one device, in the device's shared context, with its built programs."""
 
@@ -141,7 +181,7 @@ class Runtime:
         self.queue = cl.CommandQueue(self.context, properties=properties)
         self.profiling = profiling
         self.events: list[tuple[str, cl.Event]] = []  # (stage, event) of each command, when profiling
-        self._host_memory: dict[int, list[np.ndarray]] = {}  # nbytes: blocks host_output may recycle
+        self.host_memory = HostMemory(max(info.device.mem_base_addr_align // 8, 64))
 
     def record(self, stage: str, event: cl.Event) -> cl.Event:
         """Keeps a command's event for per-stage timing (whitecap bench --profile); a no-op unless profiling."""
@@ -150,23 +190,7 @@ class Runtime:
         return event
 
     def program(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
-        """The program built from the sources with the defines, once per device for the process."""
-        key = (sources, tuple(sorted(defines.items())))
-        with self._shared.lock:
-            if key not in self._shared.programs:
-                self._shared.programs[key] = self._build(sources, defines)
-            return self._shared.programs[key]
-
-    def _build(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
-        folder = kernel_dir()
-        source = "\n".join((folder / name).read_text() for name in sources)
-        options = [f"-I{folder}", *(f"-D{k}={v}" for k, v in sorted(defines.items()))]
-        cache = cache_dir()
-        cache.mkdir(parents=True, exist_ok=True)
-        try:
-            return cl.Program(self.context, source).build(options=options, cache_dir=str(cache))
-        except cl.RuntimeError as error:
-            raise KernelBuildError(sources, options, str(error)) from None
+        return build_program(self.info, sources, defines)
 
     def upload(self, array: np.ndarray) -> cl.Buffer:
         flags = cl.mem_flags.READ_ONLY | cl.mem_flags.COPY_HOST_PTR
@@ -177,29 +201,14 @@ class Runtime:
         """Whether kernels can write straight into host arrays (a CPU device: no copy back)."""
         return bool(self.info.device.host_unified_memory)
 
-    def host_output(self, shape: tuple[int, ...], dtype: type) -> tuple[np.ndarray, cl.Buffer]:
-        """A host array, aligned for the device, and a buffer over its memory for a kernel to write;
-        read it after mapped_for_reading. The memory is recycled from an earlier output once nothing
-        holds any array over it any more (a fresh allocation would cost page faults and zeroing)."""
-        align = max(self.info.device.mem_base_addr_align // 8, 64)
-        nbytes = np.dtype(dtype).itemsize * math.prod(shape)
-        raw = self._unused_host_memory(nbytes + align)
-        start = -raw.ctypes.data % align
-        array = raw[start:start + nbytes].view(dtype).reshape(shape)
-        flags = cl.mem_flags.WRITE_ONLY | cl.mem_flags.USE_HOST_PTR
-        return array, cl.Buffer(self.context, flags, hostbuf=array)
+    def host_output(self, shape: tuple[int, ...], dtype: type) -> np.ndarray:
+        """A host array, aligned for the device, for kernels to write through host_buffer; read it after
+        mapped_for_reading. Its memory is lent by host_memory."""
+        return self.host_memory.lend(shape, dtype)
 
-    def _unused_host_memory(self, nbytes: int) -> np.ndarray:
-        pool = self._host_memory.setdefault(nbytes, [])
-        for raw in pool:
-            # Every array over raw's memory is a view whose base is raw; held only by the pool's list
-            # and by this call's argument, raw has none left.
-            if sys.getrefcount(raw) == 3:
-                return raw
-        raw = np.empty(nbytes, np.uint8)
-        if len(pool) < HOST_MEMORY_KEPT:
-            pool.append(raw)
-        return raw
+    def host_buffer(self, array: np.ndarray) -> cl.Buffer:
+        """A buffer over a host_output array's memory (or a contiguous part of it)."""
+        return cl.Buffer(self.context, cl.mem_flags.WRITE_ONLY | cl.mem_flags.USE_HOST_PTR, hostbuf=array)
 
     def mapped_for_reading(self, buffer: cl.Buffer, array: np.ndarray) -> cl.Event:
         """Makes a host_output buffer's writes visible in its array (zero-copy where the driver allows)."""

@@ -1,5 +1,5 @@
 """Float64 surface quantities from spectral fields (MATH.md §Normals, §Jacobian, §Foam): the reference
-twin of kernels/normals.cl and kernels/foam.cl."""
+twin of kernels/normals.h and kernels/foam.cl."""
 
 import numpy as np
 

@@ -85,5 +85,6 @@ QUICK_OUTPUTS = ("height", "frame")
 
 
 def quick_grid(devices: tuple[str, ...]) -> Grid:
-    """Under a minute on two cores: the speed targets at 256 and 512, both normals, the peers."""
-    return Grid(QUICK_SIZES, (1,), QUICK_OUTPUTS, NORMALS, devices, reference=False)
+    """Under a minute on two cores: the speed targets at 256 and 512 (one cascade and three), both normals,
+    the peers."""
+    return Grid(QUICK_SIZES, (1, 3), QUICK_OUTPUTS, NORMALS, devices, reference=False)

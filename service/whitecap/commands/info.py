@@ -4,8 +4,8 @@ import argparse
 from pathlib import Path
 
 from whitecap.config import load_config
-from whitecap.opencl import fft_strategy
 from whitecap.runtime import NoDeviceError, cache_dir, choose_device, kernel_dir, list_devices
+from whitecap.strategies import choose_strategy
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -32,7 +32,7 @@ def run(args: argparse.Namespace) -> int:
     except NoDeviceError as error:
         print(f"using: none ({error})")
         raise
-    print(f"FFT strategy at N={size}: {fft_strategy(chosen, size)} (WHITECAP_FFT=lanes|groups overrides)")
+    print(f"FFT strategy at N={size}: {choose_strategy(chosen, size).name} (WHITECAP_FFT=lanes|groups overrides)")
     print(f"kernels: {kernel_dir()}")
     print(f"kernel cache: {cache_dir()}")
     return 0

@@ -1,5 +1,7 @@
-/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md §Evolution, §Displacement),
-   over WC_LANES adjacent wave vectors at once (complex.h). */
+/* Time evolution of the height spectrum and the spectral multipliers of each real field (MATH.md §Evolution,
+   §Displacement), over WC_LANES adjacent wave vectors at once (complex.h). */
+#ifndef WHITECAP_EVOLVE_H
+#define WHITECAP_EVOLVE_H
 #include "complex.h"
 
 /* The phase is reduced in double (a float w t loses 3 % RMS height by t = 1e6 s) to the same bits as
@@ -44,3 +46,25 @@ inline cvec packed_spectrum(float16 weights, multiplier_basis b, cvec h) {
 }
 
 inline float wave_number(int index, float dk) { return dk * (float)(index < WC_N / 2 ? index : index - WC_N); }
+
+/* h~(k, t) of lane group i: h0 holds (re h0(k), im h0(k), re conj(h0(-k)), im conj(h0(-k))) as four
+   runs of WC_LANES per group, omega one run (whitecap.opencl's lane_blocks, or (ky, kx) order for one lane). */
+inline cvec evolved_height_at(__global const float* h0, __global const double* omega, size_t i, double t) {
+    __global const float* h = h0 + 4 * WC_LANES * i;
+    return evolved_height(cvec_of(vload_real(0, h), vload_real(1, h)), cvec_of(vload_real(2, h), vload_real(3, h)),
+                          vload_dreal(i, omega), t);
+}
+
+/* The packed spectrum of weights' field pair at wave vectors (kx, ky). */
+inline cvec packed_at(float16 weights, real kx, real ky, cvec h) {
+    return packed_spectrum(weights, multiplier_basis_at(kx, ky), h);
+}
+
+/* Per cascade: the wave-number step 2 pi / patch, the grid spacing, and patch_0 / patch_c (cascade 0's
+   grid in this cascade's texels, for the summed foam strain). */
+typedef struct {
+    float dk, spacing;
+    double ratio;
+} cascade_grid;
+
+#endif
