@@ -6,7 +6,7 @@ here once, on the host, so every backend and device starts from the same bits.
 
 import math
 from dataclasses import dataclass
-from functools import cached_property
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -171,6 +171,25 @@ def _power(sea: SeaState, kx: np.ndarray, ky: np.ndarray, band: tuple[float, flo
     return _band_limited_density(sea, kx, ky, band, dk) * dk**2 / 2.0
 
 
+_KEPT_NORMALS_SIZE = 1024  # N up to which a cascade's deviates (16 MB at 1024²) are kept for the next sea
+
+
+def _normals(seed: int, cascade: int, m: np.ndarray, n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The deviates of a cascade's modes, which depend on the seed and the grid, not on the sea: a
+    service's sea change reuses them (they are 40 % of building a plan)."""
+    size = m.shape[0]
+    return _kept_normals(seed, cascade, size) if size <= _KEPT_NORMALS_SIZE else wave_normals(seed, cascade, m, n)
+
+
+@lru_cache(maxsize=4)  # a 4-cascade ocean
+def _kept_normals(seed: int, cascade: int, size: int) -> tuple[np.ndarray, np.ndarray]:
+    m, n, _, _ = wave_numbers(size, 1.0)  # the integer wave vectors: the patch does not enter
+    normals = wave_normals(seed, cascade, m, n)
+    for deviates in normals:
+        deviates.flags.writeable = False
+    return normals
+
+
 def build_plan(sea: SeaState, settings: OceanSettings) -> OceanPlan:
     patches, size = settings.patches, settings.size
     bands = cascade_bands(patches, size)
@@ -182,7 +201,7 @@ def build_plan(sea: SeaState, settings: OceanSettings) -> OceanPlan:
     cascades = []
     for index, ((m, n, kx, ky), psi, patch, band) in enumerate(zip(grids, densities, patches, bands)):
         power = scale * psi * (2.0 * math.pi / patch) ** 2 / 2.0
-        xi_r, xi_i = wave_normals(settings.seed, index, m, n)
+        xi_r, xi_i = _normals(settings.seed, index, m, n)
         h0 = (xi_r + 1j * xi_i) / math.sqrt(2.0) * np.sqrt(power)
         omega = sea.dispersion(np.hypot(kx, ky))
         if sea.loop_period is not None:
