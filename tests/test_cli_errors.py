@@ -63,12 +63,16 @@ def test_an_outputs_typo_in_the_engine_is_a_user_error_naming_the_field():
     assert raised.value.field == "outputs"
 
 
-def test_a_bug_keeps_its_traceback_and_exits_1():
-    # an internal ValueError (not a WhitecapError) inside a command, as a bug would raise it
+@pytest.mark.parametrize("bug, said", [
+    ("raise ValueError('an internal invariant broke')", "ValueError: an internal invariant broke"),
+    # a model that the code, not the user, filled wrongly: a bug too, not a one-line validation error
+    ("from whitecap.settings import OceanSettings; OceanSettings(size=3)", "ValidationError"),
+])
+def test_a_bug_keeps_its_traceback_and_exits_1(bug, said):
     probe = ("import sys; import whitecap.commands.info as info\n"
-             "def broken(args): raise ValueError('an internal invariant broke')\n"
+             f"def broken(args): {bug}\n"
              "info.run = broken\n"
              "from whitecap.cli import main; sys.exit(main(['info']))")
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert done.returncode == 1
-    assert "Traceback" in done.stderr and "ValueError: an internal invariant broke" in done.stderr
+    assert "Traceback" in done.stderr and said in done.stderr

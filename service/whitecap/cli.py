@@ -1,6 +1,6 @@
 """The `whitecap` command: subcommands live in their own modules, each with configure() and run().
 
-A user's mistake (WhitecapError, a pydantic ValidationError, no OpenCL device, a bad flag) is one line
+A user's mistake (WhitecapError, raised where input is checked; no OpenCL device; a bad flag) is one line
 on stderr and exit code 2; anything else is a bug and keeps its traceback (exit 1)."""
 
 import argparse
@@ -11,11 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from pydantic import ValidationError
-
-from whitecap.config import describe_validation_error
-from whitecap.errors import WhitecapError
-from whitecap.runtime import KernelBuildError, NoDeviceError
+from whitecap.errors import KernelBuildError, NoDeviceError, WhitecapError
 
 COMMANDS = {
     "info": ("whitecap.commands.info", "OpenCL platforms and devices, the one used and why, the kernel cache"),
@@ -95,8 +91,6 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser(argv[0] if argv[0] in COMMANDS else None).parse_args(argv)
     try:
         return int(importlib.import_module(args.module).run(args) or 0)
-    except ValidationError as error:
-        return fail(describe_validation_error(error))
     except (WhitecapError, NoDeviceError) as error:
         return fail(str(error).splitlines()[0])
     except KernelBuildError as error:  # the build log, not a traceback, says what went wrong

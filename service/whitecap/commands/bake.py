@@ -7,6 +7,7 @@ from pathlib import Path
 from whitecap.bake import BakeError, BakeOptions, bake
 from whitecap.bake.exr import COMPRESSION
 from whitecap.bake.options import BLENDER_OUTPUTS
+from whitecap.commands import flags_checked
 from whitecap.config import add_config_options, config_from_args
 from whitecap.errors import WhitecapError
 from whitecap.settings import OUTPUTS
@@ -54,7 +55,8 @@ def options_from_args(args: argparse.Namespace) -> BakeOptions:
         values["outputs"] = args.outputs
     elif blender:
         values["outputs"] = BLENDER_OUTPUTS
-    return BakeOptions(**values)
+    with flags_checked():
+        return BakeOptions(**values)
 
 
 def run(args: argparse.Namespace) -> int:

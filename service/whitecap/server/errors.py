@@ -1,6 +1,6 @@
 """Every failure a client can cause becomes a 4xx JSON body naming the field: {"error", "field", "status"}.
-Only WhitecapError and validation errors are the client's; anything else is a bug: a 500 whose traceback
-is logged."""
+Only WhitecapError and the validation of a request are the client's (a pydantic error elsewhere, like any
+other, is a bug): anything else is a 500 whose traceback is logged."""
 
 import logging
 from collections.abc import Iterable
@@ -69,7 +69,7 @@ def install(app: FastAPI) -> None:
         return error_response(error)
 
     async def validation(_: Request, error: Exception) -> JSONResponse:
-        assert isinstance(error, RequestValidationError | ValidationError)
+        assert isinstance(error, RequestValidationError)
         return error_response(from_validation(error))
 
     async def http_error(request: Request, error: Exception) -> JSONResponse:
@@ -79,13 +79,13 @@ def install(app: FastAPI) -> None:
         return error_response(WhitecapError(field, str(error.detail), error.status_code), headers)
 
     async def internal(request: Request, error: Exception) -> JSONResponse:
-        # Starlette re-raises the error after this answer, so the server logs its traceback once.
+        # Starlette re-raises the error after this answer, so the server logs its traceback once, and
+        # uvicorn then closes the connection: the answer says so, so that no client sends on it again.
         log.error("internal error on %s %s: %r", request.method, request.url.path, error)
         return JSONResponse({"error": f"internal error ({type(error).__name__})", "field": None, "status": 500},
-                            status_code=500)
+                            status_code=500, headers={"Connection": "close"})
 
     app.add_exception_handler(WhitecapError, client_error)
     app.add_exception_handler(RequestValidationError, validation)
-    app.add_exception_handler(ValidationError, validation)
     app.add_exception_handler(StarletteHTTPException, http_error)
     app.add_exception_handler(Exception, internal)
