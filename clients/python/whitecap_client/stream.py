@@ -7,6 +7,7 @@ import struct
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import ExitStack
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from websockets.asyncio.client import connect as connect_async
@@ -19,11 +20,10 @@ HEADER = struct.Struct("<4sHHQdIB3x")  # magic, header bytes, entries, frame, t,
 ENTRY = struct.Struct("<BBBBHHII")  # channel, cascade, components, dtype, width, height, offset, bytes
 CHANNELS = ("height", "displacement", "normal", "jacobian", "foam")  # by code, until a hello says otherwise
 DTYPES = {"f32": 0, "f16": 1}
-SAMPLE_TYPES = {"f32": "<f4", "f16": "<f2"}
+SAMPLE_TYPES = {"f32": np.dtype("<f4"), "f16": np.dtype("<f2")}
 
 
-@dataclass(frozen=True)
-class Entry:
+class Entry(NamedTuple):  # a tuple: cheap to make, one per array of every message
     channel: str
     cascade: int
     components: int
@@ -38,8 +38,7 @@ class Entry:
         return (self.height, self.width) if self.components == 1 else (self.height, self.width, self.components)
 
 
-@dataclass(frozen=True)
-class FrameHeader:
+class FrameHeader(NamedTuple):
     frame: int
     t: float
     sea_version: int
@@ -88,7 +87,7 @@ class Wire:
         head = self.header(message)
         arrays = {}
         for e in head.entries:
-            sample = np.dtype(SAMPLE_TYPES[e.dtype])
+            sample = SAMPLE_TYPES[e.dtype]
             arrays[e.channel, e.cascade] = np.frombuffer(message, sample, e.nbytes // sample.itemsize,
                                                          e.offset).reshape(e.shape)
         return StreamFrame(head.frame, head.t, head.sea_version, head.lod, arrays)
