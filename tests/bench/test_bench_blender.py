@@ -1,9 +1,13 @@
-"""Blender's own Ocean bake beside whitecap's: timed where bpy is installed, else the row says why, and
-the target falls back to a published timing, saying so."""
+"""Blender's own Ocean bake beside whitecap's: timed where bpy is installed (frames/s and CPU per frame),
+else the row says why; the bake targets compare rows of the same run, and say which they lack."""
 
+import pytest
+
+from whitecap.bench.bake import bake_targets, blender_note
 from whitecap.bench.blender import INSTALL, blender_bake, blender_python
-from whitecap.bench.targets import FALLBACK_BLENDER_BAKE_S, device_targets, targets_table
-from whitecap.bench.throughput import Throughput, blender_at_target
+from whitecap.bench.throughput import Throughput
+
+BLENDER = "Blender bake 484², disp + normal + foam, half EXR (zip)"
 
 
 def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not():
@@ -11,27 +15,33 @@ def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not()
     assert bake.size == 64
     if blender_python():
         assert bake.fps is not None and bake.fps > 0, bake.detail
-        assert bake.detail.startswith("Blender ") and "half ZIP" in bake.detail
+        assert bake.cpu_ms is not None and bake.cpu_ms > 0, bake.detail
+        assert bake.detail.startswith("Blender ") and "half ZIP" in bake.detail and "ms of CPU per frame" in bake.detail
     else:
         assert bake.fps is None and bake.detail == f"not available: bpy is not installed here ({INSTALL})"
 
 
-def test_the_bake_target_is_judged_against_the_blender_rate_it_is_given():
-    measured_blender = 40.0
-    [bake] = [t for t in device_targets([], "cpu", bake_fps=300.0, blender_fps=measured_blender) if "bake" in t.name]
-    assert bake.met is False and bake.limit == "≥ 400.0 fps" and "7.5× Blender" in bake.measured
-    [bake] = [t for t in device_targets([], "cpu", bake_fps=300.0, blender_fps=None) if "bake" in t.name]
-    assert bake.limit == f"≥ {10 / FALLBACK_BLENDER_BAKE_S:.1f} fps" and bake.met is (300.0 >= 10 / FALLBACK_BLENDER_BAKE_S)
+def _rows(blender_fps: float | None, blender_cpu: float | None) -> tuple[Throughput, ...]:
+    return (Throughput("bake 512², all outputs, half EXR (zip)", "0:0", 40.0, "", cpu_ms=45.0),
+            Throughput("EXR encode only, 512², all outputs, half (zip)", "0:0", 42.0, "", cpu_ms=47.0),
+            Throughput("bake 512², all outputs, half EXR (none)", "0:0", 70.0, ""),
+            Throughput("disk write + fsync only, 512² frame's bytes", "0:0", 100.0, ""),
+            Throughput(BLENDER, "cpu", blender_fps, "timed" if blender_fps else "failed: 3 of 40 frames",
+                       cpu_ms=blender_cpu))
 
 
-def test_the_targets_table_says_where_blenders_number_came_from():
-    row = "Blender bake 484², disp + normal + foam, half EXR (zip)"
-    measured = targets_table([], ("cpu",), bake_fps=None, blender=Throughput(row, "cpu", 10.0, "timed"))
-    assert "100 ms per frame at 484², timed in this run (bpy)" in measured.notes[-1]
-    failed = targets_table([], ("cpu",), bake_fps=None,
-                           blender=Throughput(row, "cpu", None, "failed: 3 of 40 frames"))
-    fallback_ms = f"{FALLBACK_BLENDER_BAKE_S * 1e3:.0f} ms"
-    assert f"{fallback_ms} per frame at 484², Blender 4.2 timed on a 2-vCPU Zen 1 (this run: failed: 3 of 40 frames)" \
-        in failed.notes[-1]
-    not_run = targets_table([], ("cpu",), bake_fps=None, blender=blender_at_target(()))
-    assert "(this run: no throughput rows)" in not_run.notes[-1]
+def test_the_bake_targets_are_ratios_of_rows_of_the_same_run():
+    codec, disk, fps, cpu = bake_targets(_rows(blender_fps=9.0, blender_cpu=120.0), "0:0")
+    assert codec.met is True and codec.measured.startswith("0.95×") and codec.limit == "≥ 0.9×"
+    assert disk.met is False and disk.measured.startswith("0.70×") and disk.limit == "≥ 0.8×"
+    assert fps.met is True and fps.measured.startswith("4.44×") and fps.limit == "≥ 4.0×"
+    assert cpu.met is False and cpu.measured.startswith("0.38×") and cpu.limit == "≤ 0.3×"
+    assert "111 ms per frame, 120 ms of CPU at 484², timed in this run" in blender_note(_rows(9.0, 120.0))
+
+
+@pytest.mark.parametrize("rows", [(), _rows(None, None)])
+def test_a_bake_target_without_its_rows_is_not_measured(rows):
+    targets = bake_targets(rows, "0:0")
+    blender = targets[2:]
+    assert all(t.met is None and t.measured == "-" for t in (targets if not rows else blender))
+    assert ("no throughput rows" if not rows else "failed: 3 of 40 frames") in blender_note(rows)

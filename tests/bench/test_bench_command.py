@@ -26,7 +26,8 @@ def test_quick_run_writes_its_files(tmp_path):
     data = json.loads((tmp_path / "bench.json").read_text())
     results = data["results"]
     whitecap_rows = [t for t in data["throughput"] if not t["what"].startswith("Blender")]
-    assert [(t["fps"] or 0) > 0 for t in whitecap_rows] == [True] * 3, whitecap_rows  # bake, 1 and 8 subscribers
+    # the zip bake, its codec bound, 1 and 8 subscribers
+    assert [(t["fps"] or 0) > 0 for t in whitecap_rows] == [True] * 4, whitecap_rows
     [blender] = [t for t in data["throughput"] if t["what"].startswith("Blender")]  # quick: 484² only
     assert blender["what"].startswith("Blender bake 484²")
     assert (blender["fps"] or 0) > 0 or blender["detail"].startswith("not available: bpy"), blender
@@ -38,6 +39,8 @@ def test_quick_run_writes_its_files(tmp_path):
     markdown = (tmp_path / "bench.md").read_text()
     assert markdown.startswith("# whitecap bench") and "### Every configuration: run time against error" in markdown
     assert "Profile: launches and device time per stage" in markdown
+    assert "Bake profile: where a 512² frame's time goes" in markdown and "EXR codecs: one 512² frame's" in markdown
+    assert {c["name"] for c in data["codecs"] if c["lossless"]} >= {"none", "zip", "rle"}
     assert [row["wind"] for row in data["foam"]["coverage"]] == [3.0, 10.0, 20.0]
     assert (tmp_path / "foam.png").read_bytes()[:4] == b"\x89PNG"
 

@@ -70,6 +70,6 @@ def test_with_two_devices_the_summary_names_each_and_the_targets_say_where():
     summary = summary_table(results)
     assert [row[0] for row in summary.rows] == ["whitecap 0:0", "whitecap 1:0", "pyfftw complex64 x2"]
     assert [row[2] for row in summary.rows] == ["1×", "0.25×", "3×"]  # against the first device's whitecap
-    targets = targets_table(results, ("0:0", "1:0"), bake_fps=None)
+    targets = targets_table(results, ("0:0", "1:0"))
     assert targets.title == "Targets" and targets.rows[0][0] == "full frame 512² vs pyFFTW complex64 (0:0)"
     assert all(len(line) <= TERMINAL_WIDTH for line in summary.terminal().splitlines() + targets.terminal().splitlines())

@@ -23,6 +23,8 @@ COMPRESSION = {
     "dwaa": OpenEXR.DWAA_COMPRESSION,
     "dwab": OpenEXR.DWAB_COMPRESSION,
 }
+_NEWER = {"htj2k256": "HTJ2K256_COMPRESSION", "htj2k32": "HTJ2K32_COMPRESSION", "zstd": "ZSTD_COMPRESSION"}  # 3.4+
+COMPRESSION.update({name: getattr(OpenEXR, attr) for name, attr in _NEWER.items() if hasattr(OpenEXR, attr)})
 DTYPES = {"half": np.float16, "float": np.float32}
 
 

@@ -18,7 +18,8 @@ from whitecap.settings import OUTPUTS
 
 Layout = Literal["whitecap", "blender"]
 Precision = Literal["half", "float"]
-Compression = Literal["none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"]
+Compression = Literal["none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab",
+                      "htj2k256", "htj2k32", "zstd"]  # the last three: OpenEXR 3.4 and later (bake.exr.COMPRESSION)
 Backend = Literal["opencl", "reference"]
 BLENDER_OUTPUTS = ("displacement", "normal", "foam")
 MAX_FRAMES = 999_999  # frame_NNNNNN.exr names then sort in frame order

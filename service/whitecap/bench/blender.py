@@ -40,16 +40,18 @@ ocean.frame_start, ocean.frame_end, ocean.filepath = 1, frames, folder
 with bpy.context.temp_override(object=plane, active_object=plane):
     bpy.ops.object.ocean_bake(modifier="Ocean")
 pattern = os.path.join(folder, "normal_*.exr")
-stall, count, progress = float(sys.argv[4]), 0, time.monotonic()
+stall, count, progress, cpu = float(sys.argv[4]), 0, time.monotonic(), []
 while count < frames and time.monotonic() - progress < stall:
     time.sleep(0.02)  # the bake's job thread has no completion hook outside Blender's event loop
     finished = len(glob.glob(pattern))
     if finished > count:
         count, progress = finished, time.monotonic()
+        cpu.append((count, time.process_time()))  # every thread of Blender's process, this poll included
 done = sorted(glob.glob(pattern))
 # the newest file may still be being written, so its time is left out
 stamps = [os.stat(p).st_mtime_ns for p in done[:-1]]
-print(json.dumps({"version": bpy.app.version_string, "files": len(done), "stamps_ns": stamps}), flush=True)
+print(json.dumps({"version": bpy.app.version_string, "files": len(done), "stamps_ns": stamps, "cpu": cpu}),
+      flush=True)
 os._exit(0)
 """
 
@@ -59,6 +61,7 @@ class BlenderBake:
     size: int  # samples per side
     fps: float | None  # None: not measured
     detail: str
+    cpu_ms: float | None = None  # CPU per frame of Blender's process, between the first and last frames seen
 
 
 def blender_bakes(quick: bool) -> list[BlenderBake]:
@@ -93,9 +96,18 @@ def blender_bake(resolution: int, frames: int) -> BlenderBake:
         return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked "
                                        f"(none for {STALL_S:g} s)")
     fps = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
+    cpu_ms = _cpu_per_frame_ms(report.get("cpu", []))
+    cpu = "" if cpu_ms is None else f", {cpu_ms:.1f} ms of CPU per frame"
     return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, disp + normal + foam RGBA half ZIP "
-                                  f"(no fsync; whitecap's bake fsyncs every file); {1e3 / fps:.1f} ms/frame "
-                                  f"over {len(stamps)} frames")
+                                  f"(no fsync; whitecap's bake fsyncs every file); {1e3 / fps:.1f} ms/frame{cpu} "
+                                  f"over {len(stamps)} frames", cpu_ms)
+
+
+def _cpu_per_frame_ms(seen: list[list[float]]) -> float | None:
+    """From (frames finished, process CPU s) at each poll that saw a new frame: the first frame's start-up left out."""
+    if len(seen) < 2 or seen[-1][0] <= seen[0][0]:
+        return None
+    return 1e3 * (seen[-1][1] - seen[0][1]) / (seen[-1][0] - seen[0][0])
 
 
 def _report(stdout: str) -> dict | None:

@@ -8,6 +8,9 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
+from whitecap.bench.bake import TARGET_COMPRESSION
+from whitecap.bench.bake_profile import BakeProfile, bake_profile_table, profile_bake
+from whitecap.bench.codecs import Codec, codec_table, measure_codecs
 from whitecap.bench.foam import FoamRun, foam_table, measure_foam, plot_foam
 from whitecap.bench.machine import Machine, describe
 from whitecap.bench.plot import plot
@@ -18,8 +21,7 @@ from whitecap.bench.sea import describe_run
 from whitecap.bench.summary import summary_table
 from whitecap.bench.table import TERMINAL_WIDTH, Table
 from whitecap.bench.targets import targets_table
-from whitecap.bench.throughput import (Throughput, bake_fps_at_target, blender_at_target, measure_throughput,
-                                      throughput_table)
+from whitecap.bench.throughput import Throughput, measure_throughput, throughput_table
 from whitecap.runtime import DeviceInfo
 
 PROFILE_FRAMES = {True: 5, False: 20}  # by quick
@@ -33,6 +35,8 @@ class Extras:
     profiles: tuple[Profile, ...]
     throughput: tuple[Throughput, ...]
     foam: FoamRun | None = None
+    codecs: tuple[Codec, ...] | str = ()  # every EXR codec on a baked frame; a sentence where it failed
+    bake_profiles: tuple[BakeProfile, ...] = ()  # the bake's stages, per codec of the bake rows
 
     @classmethod
     def collect(cls, plan: Plan, results: list[Result], missing: list[str], profile: bool, throughput: bool,
@@ -41,13 +45,19 @@ class Extras:
                     if profile else [])
         rows = measure_throughput(plan, progress) if throughput else ()
         coverage = measure_foam(plan.config.ocean, plan.grid.devices[0], plan.quick, progress) if foam else None
-        return cls(tuple(missing), tuple(profiles), tuple(rows), coverage)
+        codecs, stages = (), ()
+        if throughput:
+            device = plan.grid.devices[0]
+            progress(f"EXR codecs and the bake's stages on {device}")
+            codecs = measure_codecs(plan.config, device, plan.quick)
+            stages = tuple(profile_bake(plan.config, device, c, plan.quick) for c in (TARGET_COMPRESSION, "none"))
+        return cls(tuple(missing), tuple(profiles), tuple(rows), coverage,
+                   codecs if isinstance(codecs, str) else tuple(codecs), stages)
 
 
 def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = False) -> list[Table]:
     """bench.md's tables, or (terminal) the short report: the summary, the targets, short throughput."""
-    targets = targets_table(results, plan.grid.devices, bake_fps_at_target(extras.throughput),
-                            blender_at_target(extras.throughput))
+    targets = targets_table(results, plan.grid.devices, extras.throughput)
     summary = summary_table(results)
     not_run = tuple(f"not run: {m}" for m in extras.missing)
     summary = dataclasses.replace(summary, notes=summary.notes + not_run)
@@ -58,6 +68,11 @@ def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = F
         found.append(profile_table(list(extras.profiles), per_stage=not terminal))
     if extras.throughput:
         found.append(throughput_table(list(extras.throughput), details=not terminal))
+    if extras.bake_profiles and not terminal:
+        found.append(bake_profile_table(list(extras.bake_profiles)))
+    if extras.codecs and not terminal:
+        found.append(codec_table(list(extras.codecs) if not isinstance(extras.codecs, str) else extras.codecs,
+                                 TARGET_COMPRESSION))
     if extras.foam:
         found.append(foam_table(extras.foam))
     return found
@@ -95,4 +110,6 @@ def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -
             "results": [result(r) for r in results], "not_run": list(extras.missing),
             "profiles": [dataclasses.asdict(p) for p in extras.profiles],
             "throughput": [dataclasses.asdict(t) for t in extras.throughput],
-            "foam": dataclasses.asdict(extras.foam) if extras.foam else None}
+            "foam": dataclasses.asdict(extras.foam) if extras.foam else None,
+            "codecs": extras.codecs if isinstance(extras.codecs, str) else [dataclasses.asdict(c) for c in extras.codecs],
+            "bake_profile": [dataclasses.asdict(p) for p in extras.bake_profiles]}

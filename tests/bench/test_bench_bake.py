@@ -1,0 +1,33 @@
+"""The bake rows: `whitecap bake` timed as a user runs it, the disk's own bound beside it, and the bake's
+stages timed by its own clock."""
+
+import pytest
+
+from whitecap.bake.stages import STAGES
+from whitecap.bench.bake import cli_bake, disk_bound
+from whitecap.bench.bake_profile import bake_profile_table, profile_bake
+from whitecap.config import load_config
+
+
+def test_the_stage_profile_times_every_stage_of_the_bakes_own_pipeline(each_device):
+    profile = profile_bake(load_config(None), each_device, "zip", quick=True, size=64)
+    assert profile.note == "" and profile.frames > 0
+    assert {"compute", "channels", "encode", "hash", "write", "fsync", "rename"} <= set(profile.stages_ms)
+    assert set(profile.stages_ms) <= set(STAGES)
+    assert all(v > 0 for v in profile.stages_ms.values()) and profile.wall_ms > 0 and profile.cpu_ms > 0
+    table = bake_profile_table([profile])
+    assert [row[0] for row in table.rows][:len(STAGES)] == list(STAGES)
+
+
+def test_the_disk_bound_writes_and_fsyncs_files_of_the_bakes_size():
+    row = disk_bound(200_000, "0:0", files=3)
+    assert row.fps is not None and row.fps > 0 and "3 files of 0.20 MB" in row.detail
+    assert disk_bound(None, "0:0").fps is None
+
+
+@pytest.mark.stress
+def test_the_bake_row_is_the_commands_marginal_rate_and_cpu(each_device):
+    row = cli_bake(load_config(None), each_device, "zip", frames=2, size=32)
+    assert row.fps is not None and row.fps > 0, row.detail
+    assert row.cpu_ms > 0 and row.bytes_per_frame > 0
+    assert row.detail.startswith("`whitecap bake` in a child process, marginal of 2 and 6 frames")
