@@ -87,40 +87,40 @@ def test_documents_headers_and_clients_agree_with_the_schema():
     outputs = {s.name: s for s in schema.SPECS}
     components = " or ".join(str(n) for n in sorted(set(schema.CHANNELS.values())))
 
-    protocol = (REPO / "clients" / "PROTOCOL.md").read_text()
+    protocol = (REPO / "clients/PROTOCOL.md").read_text()
     frame = table_rows(section(protocol, "### Binary frame message (little-endian)"))
     head_rows = [r for r in frame if not r[0].startswith("+")]
     entry_rows = [r for r in frame if r[0].startswith("+")]
-    same("PROTOCOL.md frame header", laid_out(head_rows), layout(schema.STREAM_HEADER))
-    same("PROTOCOL.md frame entry", laid_out(entry_rows), layout(schema.STREAM_ENTRY))
-    same("PROTOCOL.md entry offsets", next(r[0] for r in head_rows if "i" in r[0]),
+    same("clients/PROTOCOL.md frame header", laid_out(head_rows), layout(schema.STREAM_HEADER))
+    same("clients/PROTOCOL.md frame entry", laid_out(entry_rows), layout(schema.STREAM_ENTRY))
+    same("clients/PROTOCOL.md entry offsets", next(r[0] for r in head_rows if "i" in r[0]),
          f"{size(schema.STREAM_HEADER)} + {size(schema.STREAM_ENTRY)} i")
-    same("PROTOCOL.md magic", re.search(r"magic `(\w+)`", head_rows[0][2]).group(1), schema.STREAM_MAGIC.decode())
-    same("PROTOCOL.md channel codes", code_words(entry_rows[0][2]), {n: s.code for n, s in outputs.items()})
-    same("PROTOCOL.md dtype codes", code_words(entry_rows[3][2]),
+    same("clients/PROTOCOL.md magic", re.search(r"magic `(\w+)`", head_rows[0][2]).group(1), schema.STREAM_MAGIC.decode())
+    same("clients/PROTOCOL.md channel codes", code_words(entry_rows[0][2]), {n: s.code for n, s in outputs.items()})
+    same("clients/PROTOCOL.md dtype codes", code_words(entry_rows[3][2]),
          {DTYPE_WORDS[n]: code for n, code in schema.STREAM_DTYPES.items()})
-    same("PROTOCOL.md components", re.search(r"\((.*)\)", entry_rows[2][2]).group(1), components)
-    same("PROTOCOL.md payload alignment", re.search(r"multiple of (\d+)", entry_rows[6][2]).group(1),
+    same("clients/PROTOCOL.md components", re.search(r"\((.*)\)", entry_rows[2][2]).group(1), components)
+    same("clients/PROTOCOL.md payload alignment", re.search(r"multiple of (\d+)", entry_rows[6][2]).group(1),
          str(schema.STREAM_ALIGN))
-    same("PROTOCOL.md hello", re.search(r'"frame_header_bytes": (\d+)', protocol).group(1),
+    same("clients/PROTOCOL.md hello", re.search(r'"frame_header_bytes": (\d+)', protocol).group(1),
          str(schema.published_wire()["header_bytes"]))
     listed = re.search(r"^- Channels and their components:(.*?)(?=^- )", protocol, re.M | re.S).group(1)
-    same("PROTOCOL.md channels", {n: int(c) for n, c in re.findall(r"`(\w+)` \((\d)", listed)}, schema.CHANNELS)
+    same("clients/PROTOCOL.md channels", {n: int(c) for n, c in re.findall(r"`(\w+)` \((\d)", listed)}, schema.CHANNELS)
 
-    shm = (REPO / "clients" / "SHM.md").read_text()
+    shm = (REPO / "clients/SHM.md").read_text()
     for heading, fields in (("## Header (offset 0, 128 bytes)", schema.SHM_HEADER),
                             ("## Channel table (offset 128, entry_count × 40 bytes)", schema.SHM_ENTRY),
                             ("## Slot (at `header_bytes + s × slot_bytes`)", schema.SHM_SLOT)):
-        same(f"SHM.md {heading}", laid_out(table_rows(section(shm, heading))), layout(fields))
-    same("SHM.md header and entry sizes", re.findall(r"offset (\d+)", shm)[:2] + re.findall(r"(\d+) bytes\)", shm)[:2],
+        same(f"clients/SHM.md {heading}", laid_out(table_rows(section(shm, heading))), layout(fields))
+    same("clients/SHM.md header and entry sizes", re.findall(r"offset (\d+)", shm)[:2] + re.findall(r"(\d+) bytes\)", shm)[:2],
          [str(0), str(size(schema.SHM_HEADER)), str(size(schema.SHM_HEADER)), str(size(schema.SHM_ENTRY))])
     header_rows = table_rows(section(shm, "## Header (offset 0, 128 bytes)"))
     entry = {r[0]: r[2] for r in table_rows(section(shm, "## Channel table (offset 128, entry_count × 40 bytes)"))}
-    same("SHM.md magic", re.search(r"magic `(\w+)`", header_rows[0][2]).group(1), schema.SHM_MAGIC.decode())
-    same("SHM.md version", re.search(r"version = (\d+)", header_rows[1][2]).group(1), str(schema.SHM_VERSION))
-    same("SHM.md flags", {w: 1 << int(b) for b, w in re.findall(r"bit (\d+) = (\w+)", shm)}, schema.SHM_FLAGS)
-    same("SHM.md channel names", re.findall(r"`(\w+)`", entry["0"]), list(schema.OUTPUTS))
-    same("SHM.md dtype", {w: int(c) for c, w in re.findall(r"(\d+) = (\w+)", entry["20"])},
+    same("clients/SHM.md magic", re.search(r"magic `(\w+)`", header_rows[0][2]).group(1), schema.SHM_MAGIC.decode())
+    same("clients/SHM.md version", re.search(r"version = (\d+)", header_rows[1][2]).group(1), str(schema.SHM_VERSION))
+    same("clients/SHM.md flags", {w: 1 << int(b) for b, w in re.findall(r"bit (\d+) = (\w+)", shm)}, schema.SHM_FLAGS)
+    same("clients/SHM.md channel names", re.findall(r"`(\w+)`", entry["0"]), list(schema.OUTPUTS))
+    same("clients/SHM.md dtype", {w: int(c) for c, w in re.findall(r"(\d+) = (\w+)", entry["20"])},
          {DTYPE_WORDS[n]: code for n, code in schema.SHM_DTYPES.items()})
 
     header = (REPO / "clients" / "c" / "whitecap_shm.h").read_text()
