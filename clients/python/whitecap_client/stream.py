@@ -172,15 +172,18 @@ class AsyncStream:
         self.wire = DEFAULT_WIRE
 
     async def __aenter__(self) -> "AsyncStream":
-        self._connection = connect_async(self.url, max_size=None, open_timeout=self.timeout, compression=None)
-        self.ws = await self._connection.__aenter__()
-        self.hello = event(await self.ws.recv())
-        self.wire = Wire.of(self.hello)
-        await self.subscribe(self.channels, **self.subscription)
+        self.ws = await connect_async(self.url, max_size=None, open_timeout=self.timeout, compression=None)
+        try:
+            self.hello = event(await asyncio.wait_for(self.ws.recv(), self.timeout))
+            self.wire = Wire.of(self.hello)
+            await self.subscribe(self.channels, **self.subscription)  # type: ignore[arg-type]
+        except BaseException:
+            await self.ws.close()
+            raise
         return self
 
     async def __aexit__(self, *exc: object) -> None:
-        await self._connection.__aexit__(*exc)
+        await self.ws.close()
 
     async def subscribe(self, channels: Sequence[str], cascades: Sequence[int] | None = None, lod: int = 0,
                         dtype: str = "f32", rate: float = 30.0) -> None:
