@@ -10,6 +10,7 @@ import pytest
 from bake_helpers import SEA_FLAGS, bake_args, run_bake
 
 from whitecap import Ocean, __version__
+from whitecap.bake import BakeOptions, bake
 from whitecap.bake.exr import read
 from whitecap.config import load_config
 from whitecap.settings import OUTPUTS
@@ -38,10 +39,11 @@ def test_channels_dtypes_header_and_values_match_ocean_frame(tmp_path, device, p
         assert [p.name for p in parts] == ["cascade0", "cascade1"]
         for c, part in enumerate(parts):
             fields = frame.cascade(c)
-            expected = {"height": fields["height"], "jacobian": fields["jacobian"], "foam": fields["foam"]}
+            expected = {"jacobian": fields["jacobian"], "foam": fields["foam"]}  # height: displacement.Z
             for name in ("displacement", "normal"):
                 expected.update({f"{name}.{a}": fields[name][..., k] for k, a in enumerate("XYZ")})
             assert sorted(part.channels) == sorted(expected)
+            assert np.array_equal(fields["height"], fields["displacement"][..., 2])  # nothing lost with it
             for name, value in expected.items():
                 got = part.channels[name]
                 assert got.dtype == dtype and got.shape == (32, 32)
@@ -67,6 +69,20 @@ def test_only_the_requested_outputs_and_the_chosen_compression(tmp_path, device)
     (part,) = read(tmp_path / "frame_000001.exr")
     assert sorted(part.channels) == ["height", "normal.X", "normal.Y", "normal.Z"]
     assert part.header["compression"] == OpenEXR.PIZ_COMPRESSION
+
+
+@pytest.mark.parametrize("height_channel", [False, True])
+def test_height_has_a_channel_of_its_own_beside_displacement_only_when_asked(tmp_path, height_channel):
+    config = load_config(None, {"sea": {"spectrum": "jonswap", "wind_speed": 14.0, "fetch": 8e4},
+                                "ocean": {"size": 16}})
+    options = BakeOptions(frames=1, fps=FPS, outputs=("height", "displacement"), precision="half",
+                          backend="reference", height_channel=height_channel)
+    bake(config, options, tmp_path, progress=False)
+    (part,) = read(tmp_path / "frame_000001.exr")
+    axes = ["displacement.X", "displacement.Y", "displacement.Z"]
+    assert sorted(part.channels) == (axes + ["height"] if height_channel else axes)
+    if height_channel:
+        assert part.channels["height"].tobytes() == part.channels["displacement.Z"].tobytes()
 
 
 def test_the_parameter_json_reproduces_the_frame(tmp_path):

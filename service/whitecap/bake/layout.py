@@ -58,12 +58,12 @@ def frame_paths(index: int, options: BakeOptions, cascades: int) -> list[str]:
 def attributes(frame: Frame, cascade: int, options: BakeOptions, parameters: dict[str, Any], version: str,
                units: str, axes: str) -> dict[str, Any]:
     number, patch = frame_number(frame.index), frame.patches[cascade]
-    size = next(iter(frame.cascades[cascade].values())).shape[0]
+    size = next(iter(frame.cascade(cascade).values())).shape[0]
     description = {
         "whitecap": version,
         "parameters": parameters,
         "frame": {"index": frame.index, "number": number, "t": frame.t},
-        "cascade": {"index": cascade, "count": len(frame.cascades), "patch": patch, "size": size},
+        "cascade": {"index": cascade, "count": len(frame.patches), "patch": patch, "size": size},
         "units": units,
         "axes": axes,
     }
@@ -81,9 +81,9 @@ def attributes(frame: Frame, cascade: int, options: BakeOptions, parameters: dic
 
 def _whitecap(frame: Frame, options: BakeOptions, parameters: dict[str, Any], version: str) -> Image:
     parts = []
-    for c, fields in enumerate(frame.cascades):
+    for c, fields in _cascades(frame):
         channels: dict[str, np.ndarray] = {}
-        for name in options.outputs:
+        for name in options.file_outputs:
             value = fields[name]
             if value.ndim == 3:
                 channels.update({f"{name}.{axis}": value[..., i] for i, axis in enumerate("XYZ")})
@@ -91,7 +91,12 @@ def _whitecap(frame: Frame, options: BakeOptions, parameters: dict[str, Any], ve
                 channels[name] = value
         meta = attributes(frame, c, options, parameters, version, WHITECAP_UNITS, WHITECAP_AXES)
         parts.append(Part(f"cascade{c}", channels, meta))
-    return Image(frame_paths(frame.index, options, len(frame.cascades))[0], tuple(parts))
+    return Image(frame_paths(frame.index, options, len(frame.patches))[0], tuple(parts))
+
+
+def _cascades(frame: Frame) -> list[tuple[int, dict[str, np.ndarray]]]:
+    """(index, fields) of every cascade: a bake computes them all."""
+    return [(c, frame.cascade(c)) for c in range(len(frame.patches))]
 
 
 def _folder(cascade: int, cascades: int) -> str:
@@ -101,7 +106,7 @@ def _folder(cascade: int, cascades: int) -> str:
 def _blender_kinds(outputs: tuple[str, ...]) -> list[tuple[str, str]]:
     """(file prefix, output it comes from) for the outputs asked for."""
     kinds = []
-    if "displacement" in outputs or "height" in outputs:
+    if "displacement" in outputs or "height" in outputs:  # disp holds h in G, from either
         kinds.append(("disp", "displacement" if "displacement" in outputs else "height"))
     kinds += [(kind, name) for kind, name in (("normal", "normal"), ("foam", "foam")) if name in outputs]
     return kinds
@@ -121,8 +126,8 @@ def blender_rgba(kind: str, value: np.ndarray) -> np.ndarray:
 
 def _blender(frame: Frame, options: BakeOptions, parameters: dict[str, Any], version: str) -> list[Image]:
     images = []
-    paths = iter(frame_paths(frame.index, options, len(frame.cascades)))
-    for c, fields in enumerate(frame.cascades):
+    paths = iter(frame_paths(frame.index, options, len(frame.patches)))
+    for c, fields in _cascades(frame):
         meta = attributes(frame, c, options, parameters, version, BLENDER_UNITS, BLENDER_AXES)
         for kind, name in _blender_kinds(options.outputs):
             rgba = blender_rgba(kind, fields[name])

@@ -75,7 +75,7 @@ class FrameBaker:
     def compute(self, index: int) -> Frame:
         options = self.options
         with self.clock("compute"):
-            return self.ocean.frame(options.time(index), options.outputs, index=index,
+            return self.ocean.frame(options.time(index), options.file_outputs, index=index,
                                     half=options.precision == "half")
 
     def bake_many(self, indices: Iterable[int]) -> Iterator[FrameRecord]:

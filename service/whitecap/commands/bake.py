@@ -28,6 +28,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     files.add_argument("--half", action=argparse.BooleanOptionalAction, default=None,
                        help="16-bit half floats (default: float32; the blender layout defaults to half)")
     files.add_argument("--compression", choices=tuple(COMPRESSION), default="zip", help="EXR compression (default zip)")
+    files.add_argument("--height-channel", action="store_true",
+                       help="whitecap layout: a height channel beside displacement.Z, which holds the same values "
+                            "(default: height only where displacement is not baked)")
     run = parser.add_argument_group("run")
     run.add_argument("--resume", action=argparse.BooleanOptionalAction, default=None,
                      help="bake only the frames the manifest lacks (default: on when OUT_DIR has a manifest)")
@@ -50,7 +53,8 @@ def options_from_args(args: argparse.Namespace) -> BakeOptions:
     blender = args.layout == "blender"
     half = args.half if args.half is not None else blender
     values = {"frames": args.frames, "fps": args.fps, "start": args.start, "layout": args.layout,
-              "precision": "half" if half else "float", "compression": args.compression, "backend": args.backend}
+              "precision": "half" if half else "float", "compression": args.compression, "backend": args.backend,
+              "height_channel": args.height_channel}
     if args.outputs is not None:
         values["outputs"] = args.outputs
     elif blender:
