@@ -6,6 +6,7 @@ is enough on x86 (TSO). clients/c/whitecap_shm.h pairs them with acquire fences 
 """
 
 import os
+import struct
 import time
 import zlib
 from collections.abc import Mapping
@@ -14,36 +15,39 @@ from multiprocessing import shared_memory
 
 import numpy as np
 
+from whitecap import schema
 from whitecap.schema import CHANNELS
 
-MAGIC = b"WHITECAP"
-VERSION = 1
-DTYPE_F32 = 1
-FLAG_CLOSED = 1
+MAGIC = schema.SHM_MAGIC
+VERSION = schema.SHM_VERSION
+DTYPE_F32 = schema.SHM_DTYPES["f32"]
+FLAG_CLOSED = schema.SHM_FLAGS["closed"]
 PAGE = 4096
 ALIGN = 64
+NUMPY_TYPES = {"u8": "u1", "u16": "<u2", "u32": "<u4", "u64": "<u8", "f64": "<f8"}
 
 
-def _layout(fields: list[tuple[str, str]], itemsize: int) -> np.dtype:
-    names, formats = zip(*fields)
-    offsets, at = [], 0
-    for fmt in formats:
-        offsets.append(at)
-        at += np.dtype(fmt).itemsize
-    return np.dtype({"names": list(names), "formats": list(formats), "offsets": offsets, "itemsize": itemsize})
+def _numpy_type(kind: str) -> str:
+    """A wire type (u32, f64[4], char[8]) as a numpy one."""
+    base, _, bracket = kind.partition("[")
+    count = bracket.rstrip("]")
+    if base == "char":
+        return f"S{count}"
+    return f"({count},){NUMPY_TYPES[base]}" if count else NUMPY_TYPES[base]
 
 
-HEADER = _layout([
-    ("magic", "S8"), ("version", "<u4"), ("header_bytes", "<u4"), ("slot_count", "<u4"), ("entry_count", "<u4"),
-    ("size", "<u4"), ("cascade_count", "<u4"), ("slot_bytes", "<u8"), ("published", "<u8"),
-    ("sea_version", "<u4"), ("flags", "<u4"), ("patches", "(4,)<f8"), ("writer_pid", "<u4"),
-], 128)
-ENTRY = _layout([
-    ("name", "S12"), ("cascade", "<u4"), ("components", "<u4"), ("dtype", "<u4"), ("offset", "<u8"), ("nbytes", "<u8"),
-], 40)
-SLOT = _layout([
-    ("seq", "<u8"), ("frame", "<u8"), ("t", "<f8"), ("sea_version", "<u4"), ("checksum", "<u4"), ("wall_time", "<f8"),
-], 64)
+def _dtype(layout: schema.Layout) -> np.dtype:
+    """A schema layout as a numpy record at the same offsets; reserved bytes stay in the itemsize only."""
+    fields = [(at, name, kind) for at, name, kind in schema.offsets(layout) if name != "reserved"]
+    return np.dtype({"names": [name for _, name, _ in fields],
+                     "formats": [_numpy_type(kind) for _, _, kind in fields],
+                     "offsets": [at for at, _, _ in fields],
+                     "itemsize": struct.calcsize(schema.struct_format(layout))})
+
+
+HEADER = _dtype(schema.SHM_HEADER)
+ENTRY = _dtype(schema.SHM_ENTRY)
+SLOT = _dtype(schema.SHM_SLOT)
 
 
 def _align(n: int, to: int) -> int:
