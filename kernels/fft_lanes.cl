@@ -6,7 +6,7 @@
    position][lane]), which keeps its pages few: reading a column strip of rows N apart would touch
    a page per row and miss the TLB at N >= 1024. Every pass runs over cascades first ... first + count - 1
    (the last global dimension), each with its own h0, omega, spectrum and fields, one after another.
-   Compile-time: WC_N (a power of two, >= 2 WC_LANES), WC_LOG2N, WC_LANES (8). */
+   Compile-time: WC_N (a power of two, >= 2 WC_LANES), WC_LOG2N, WC_LANES (8), WC_PLANES (the most planes). */
 #include "evolve.h"
 #include "fft.h"
 
@@ -67,7 +67,7 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
                                        __constant cascade_grid* grids, const int first, const int planes_count,
                                        __constant float16* weights, __global const cfloat* twiddle,
                                        __global cfloat* spectrum, const int hermitian) {
-    __local cvec height[WC_N], line[WC_N];
+    __local cvec lines[WC_PLANES][WC_N];
     int x0 = get_global_id(0) * WC_LANES, c = get_global_id(1);
     int wanted = x0 <= WC_N / 2 ? (1 << planes_count) - 1 : ((1 << planes_count) - 1) & ~hermitian;
     if (!wanted) return;
@@ -75,14 +75,18 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     float dk = grids[first + c].dk, lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
     real kx = vload_real(0, lane);
-    for (int iy = 0; iy < WC_N; ++iy) height[iy] = evolved_height_at(h0, omega, group + iy, t);
+    for (int iy = 0; iy < WC_N; ++iy) {
+        cvec h = evolved_height_at(h0, omega, group + iy, t);
+        multiplier_basis basis = multiplier_basis_at(kx, wave_number(iy, dk));
+        int at = bit_reversed(iy);
+        for (int p = 0; p < planes_count; ++p)
+            if ((wanted >> p) & 1) lines[p][at] = packed_spectrum(weights[p], basis, h);
+    }
     spectrum += (size_t)c * planes_count * WC_N * WC_N;
     for (int p = 0; p < planes_count; ++p) {
         if (!((wanted >> p) & 1)) continue;
-        float16 w = weights[p];
-        for (int iy = 0; iy < WC_N; ++iy) line[bit_reversed(iy)] = packed_at(w, kx, wave_number(iy, dk), height[iy]);
-        inverse_fft(line, twiddle, 0, 1);
-        store_transposed(line, spectrum + (size_t)p * WC_N * WC_N, x0);
+        inverse_fft(lines[p], twiddle, 0, 1);
+        store_transposed(lines[p], spectrum + (size_t)p * WC_N * WC_N, x0);
     }
 }
 

@@ -16,6 +16,7 @@ from typing import ClassVar
 import numpy as np
 import pyopencl as cl
 
+from whitecap.fields import PAIRS
 from whitecap.runtime import DeviceInfo, build_program
 from whitecap.schema import kernel_defines
 
@@ -219,6 +220,9 @@ class Lanes(FFTStrategy):
     source = "fft_lanes.cl"
     lanes = LANES
     kernel_names = ("inverse_fft_columns_evolved_lanes", "inverse_fft_rows_lanes", "inverse_fft_rows_to_height_lanes")
+
+    def defines(self) -> dict[str, int]:
+        return {**super().defines(), "WC_PLANES": len(PAIRS)}
 
     def fuses_height(self, outputs: frozenset[str]) -> bool:
         return outputs == frozenset({"height"})
