@@ -25,7 +25,7 @@ from whitecap.server.wallclock import check_clock
 REPO = Path(__file__).resolve().parents[2]
 
 TOKEN = "leader-token"
-CHANGE_SECONDS = 10.0  # a deadline for correctness; bench_follow.py measures the delay (target: 1 s)
+CHANGE_SECONDS = 10.0  # a deadline for correctness; whitecap.bench.displays measures the delay (target: 1 s)
 START_SECONDS = 30.0  # a follower's first connection, or its reconnection to a restarted leader
 TILES = ({"channel": "height"}, {"channel": "normal", "cascade": 1, "dtype": "f16"}, {"channel": "foam", "lod": 1})
 POINTS = np.random.default_rng(7).uniform(-500.0, 500.0, (1000, 2)).tolist()
