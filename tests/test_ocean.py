@@ -80,13 +80,55 @@ def test_the_height_bound_holds_for_every_frame():
     bound = o.report().height_bound
     for t in np.linspace(0.0, 1e5, 9):
         f = o.frame(float(t))
-        assert np.abs(sum(c["height"] for c in f.cascades)).max() <= bound
+        assert np.abs(sum(c["height"] for c in f.fields.values())).max() <= bound
 
 
 def test_a_cascade_subset_keeps_the_cascade_indices():
     o = Ocean(SEA, size=16, patch=500.0, cascades=3, backend="reference")
     f = o.frame(1.0, cascades=(2,))
-    assert f.ids == (2,)
+    assert tuple(f.fields) == (2,) and f.demand == {2: frozenset({"height"})}
     assert np.array_equal(f.cascade(2)["height"], o.frame(1.0).cascade(2)["height"])
-    with pytest.raises(ValueError):
+    assert np.array_equal(f.height, f.cascade(2)["height"])  # one cascade: its outputs by name
+    with pytest.raises(KeyError, match="cascade 0 is not in this frame"):
         f.cascade(0)
+
+
+def test_a_frame_of_several_cascades_names_no_output_alone():
+    f = Ocean(SEA, size=16, patch=500.0, cascades=2, backend="reference").frame(1.0, ("height",))
+    with pytest.raises(AttributeError, match=r"frame.height is for a frame of one cascade.*frame.cascade\(i\)"):
+        f.height
+    assert f.sample("height", np.zeros(1), np.zeros(1)).shape == (1,)
+
+
+def assert_each_cascade_as_alone(backend: str, device: str | None = None, dtype: type | None = None) -> None:
+    demand = {0: {"height", "foam"}, 2: {"height"}, 1: {"height", "foam"}}
+    settings = {"size": 16, "patch": 500.0, "cascades": 3, "backend": backend, "device": device}
+    o = Ocean(SEA, **settings)
+    f = o.compute(3.0, demand, index=7, dtype=dtype)
+    assert f.index == 7 and f.t == 3.0 and f.demand == {c: frozenset(o) for c, o in demand.items()}
+    assert list(f.fields) == [0, 2, 1] and f.patches == o.patches
+    for cascade, outputs in demand.items():
+        alone = Ocean(SEA, **settings).frame(3.0, tuple(outputs), cascades=(cascade,), index=7)
+        for name in outputs:
+            expected = alone.cascade(cascade)[name].astype(dtype or alone.cascade(cascade)[name].dtype)
+            assert f.cascade(cascade)[name].dtype == expected.dtype
+            assert np.array_equal(f.cascade(cascade)[name], expected), (cascade, name)
+    assert f.cascade(0)["foam"].any() and not f.cascade(1)["foam"].any()  # cascade 0's tile carries the foam
+
+
+def test_a_demand_computes_each_cascade_as_asked_alone_in_the_asked_dtype():
+    assert_each_cascade_as_alone("reference", dtype=np.float32)
+
+
+def test_a_demand_gives_each_cascade_the_bits_of_its_outputs_alone_on_opencl(device):
+    assert_each_cascade_as_alone("opencl", device)
+
+
+@pytest.mark.parametrize("demand, field", [({}, "cascades"), ({3: {"height"}}, "cascades"),
+                                           ({0: {"height", "salinity"}}, "outputs")])
+def test_a_bad_demand_names_the_field(demand, field):
+    from whitecap.errors import WhitecapError
+
+    with pytest.raises(WhitecapError) as raised:
+        Ocean(SEA, size=16, cascades=3, backend="reference").compute(1.0, demand)
+    assert raised.value.field == field

@@ -64,7 +64,7 @@ def test_the_error_does_not_grow_with_time(device, t):
 def test_each_output_alone_matches_the_reference(device, outputs):
     ref, cl = pair(device, SEAS["phillips"])
     a, b = ref.frame(4.0, outputs), cl.frame(4.0, outputs)
-    assert set(b.cascades[0]) == set(outputs)
+    assert set(b.cascade(0)) == set(outputs)
     assert_close(a, b)
 
 
@@ -78,7 +78,7 @@ def test_cascades_match_the_reference(device):
     ref, cl = pair(device, SEAS["jonswap"], cascades=3, size=32)
     a, b = ref.frame(2.0, OUTPUTS), cl.frame(2.0, OUTPUTS)
     for c in range(3):
-        fa, fb = a.cascades[c], b.cascades[c]
+        fa, fb = a.cascade(c), b.cascade(c)
         sigma = fa["height"].std()
         assert rms_relative(fa["height"], fb["height"], sigma) <= HEIGHT_RMS
         assert rms_angle_degrees(fa["normal"], fb["normal"]) <= NORMAL_RMS_DEG
@@ -98,7 +98,7 @@ def test_an_output_is_the_same_bits_whatever_else_is_requested(device, normals):
     _, cl = pair(device, SEAS["jonswap"], normals=normals)
     everything = cl.frame(6.0, OUTPUTS)
     for name in ("height", "displacement", "normal", "jacobian"):
-        assert np.array_equal(cl.frame(6.0, (name,)).cascades[0][name], everything.cascades[0][name]), name
+        assert np.array_equal(cl.frame(6.0, (name,)).cascade(0)[name], everything.cascade(0)[name]), name
 
 
 def test_a_height_only_frame_launches_fewer_kernels_and_transforms(device):
@@ -146,18 +146,18 @@ def test_cascades_in_batches_are_the_same_bits_as_in_one_launch(device, monkeypa
     assert (whole.backend.batch, batched.backend.batch) == (3, 1)
     for cascades in ((0, 1, 2), (1, 2), (0, 2)):
         a, b = whole.frame(2.0, outputs, cascades), batched.frame(2.0, outputs, cascades)
-        for i, c in enumerate(cascades):
+        for c in cascades:
             for name in outputs:
-                assert np.array_equal(a.cascades[i][name], b.cascades[i][name]), (c, name)
+                assert np.array_equal(a.cascade(c)[name], b.cascade(c)[name]), (c, name)
 
 
 def test_a_returned_frame_is_not_overwritten_by_the_next(device):
     _, cl = pair(device, SEAS["jonswap"])
     first = cl.frame(1.0, OUTPUTS)
-    kept = {name: first.cascades[0][name].copy() for name in first.outputs}
+    kept = {name: first.cascade(0)[name].copy() for name in first.outputs}
     cl.frame(9.0, OUTPUTS)
     for name, values in kept.items():
-        assert np.array_equal(first.cascades[0][name], values), name
+        assert np.array_equal(first.cascade(0)[name], values), name
 
 
 def test_the_lanes_layout_of_h0_holds_each_component_in_runs_of_lanes_per_column_block():
@@ -177,6 +177,6 @@ def test_half_outputs_are_the_float_outputs_rounded_to_nearest_even(device, norm
     full = cl.frame(4.0, OUTPUTS)
     halves = cl.frame(4.0, OUTPUTS, half=True)
     for name in OUTPUTS:
-        got = halves.cascades[0][name]
+        got = halves.cascade(0)[name]
         assert got.dtype == np.float16, name
-        assert np.array_equal(got, full.cascades[0][name].astype(np.float16)), name
+        assert np.array_equal(got, full.cascade(0)[name].astype(np.float16)), name

@@ -23,7 +23,7 @@ def test_extreme_seas_give_finite_fields(device, wind, patch, depth):
     for t in TIMES:
         f = o.frame(t, OUTPUTS)
         for name in OUTPUTS:
-            assert np.all(np.isfinite(f.cascades[0][name])), name
+            assert np.all(np.isfinite(f.cascade(0)[name])), name
         assert np.abs(f.height).max() <= bound * (1 + 1e-6) + 1e-30
         assert f.foam.min() >= 0.0 and f.foam.max() <= 1.0
 

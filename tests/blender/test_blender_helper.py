@@ -47,7 +47,7 @@ def whitecap_displacement(ocean_flags: dict) -> tuple[np.ndarray, ...]:
     config = load_config(None, {"ocean": ocean_flags})
     with Ocean.from_settings(config.sea, config.ocean) as ocean:
         frame = ocean.frame(1.0 / FPS, ("displacement",))
-    return tuple(fields["displacement"].astype(np.float64) for fields in frame.cascades)
+    return tuple(fields["displacement"].astype(np.float64) for fields in frame.fields.values())
 
 
 def edge_neighbours(field: np.ndarray) -> np.ndarray:

@@ -46,7 +46,7 @@ def test_tiles_are_the_bits_of_ocean_frame(shared_service, device, channel):
     t = 7.25
     with engine(device) as ocean, shared_service.client() as client:
         for cascade in (0, 1):
-            expected = ocean.frame(t, (channel,), cascades=(cascade,)).cascades[0][channel]
+            expected = ocean.frame(t, (channel,), cascades=(cascade,)).cascade(cascade)[channel]
             tile = client.tile(channel, t=t, cascade=cascade)
             assert tile.t == t and tile.frame == -1
             assert tile.array.dtype == np.float32 and tile.array.shape == expected.shape

@@ -30,7 +30,7 @@ def assert_within_bounds(ocean: Ocean, t: float) -> None:
         assert np.abs(fields["displacement"][..., :2]).max() <= chop * bound  # |k_x / k| <= 1
         np.testing.assert_allclose(np.linalg.norm(fields["normal"], axis=-1), 1.0, atol=1e-5)
         assert fields["foam"].min() >= 0.0 and fields["foam"].max() <= 1.0
-    total = sum(np.abs(c["height"]).max() for c in frame.cascades)
+    total = sum(np.abs(c["height"]).max() for c in frame.fields.values())
     assert total <= report["height_bound"] * (1 + BOUND_SLACK) + 1e-30
 
 

@@ -101,4 +101,4 @@ def test_every_sea_is_finite_or_clearly_refused(device, values, patch, t, chop):
     with ocean:
         frame = ocean.frame(t, OUTPUTS)
         for name in OUTPUTS:
-            assert np.isfinite(frame.cascades[0][name]).all(), (name, values)
+            assert np.isfinite(frame.cascade(0)[name]).all(), (name, values)

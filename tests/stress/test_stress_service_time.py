@@ -40,8 +40,8 @@ def test_at_the_bound_the_engine_matches_the_float64_reference(device, patch, ca
     with Ocean(sea, size=64, patch=patch, backend="opencl", device=device) as engine, \
             Ocean(sea, size=64, patch=patch, backend="reference") as reference:
         for t in (T_MAX, -T_MAX):
-            got = engine.frame(t, "height").cascades[0]["height"]
-            want = reference.frame(t, "height").cascades[0]["height"]
+            got = engine.frame(t, "height").height
+            want = reference.frame(t, "height").height
             assert np.isfinite(got).all()
             assert np.abs(got - want).max() <= 2e-6 * np.abs(want).max(), (t, np.abs(got - want).max())
 

@@ -74,7 +74,7 @@ def field_errors(reference: dict[str, np.ndarray], value: dict[str, np.ndarray])
 def same_grid_errors(reference: Frame, value: Frame) -> Errors:
     """Worst over cascades of each cascade against the reference's same cascade."""
     worst = Errors()
-    for ref, val in zip(reference.cascades, value.cascades, strict=True):
+    for ref, val in zip(reference.fields.values(), value.fields.values(), strict=True):
         worst = worst.worst(field_errors(ref, val))
     return worst
 
@@ -85,7 +85,7 @@ def coarse(fields: dict[str, np.ndarray], stride: int) -> dict[str, np.ndarray]:
 
 def resolution_errors(truth: Frame, value: Frame) -> Errors:
     """Errors of a one-cascade frame of N against the 2N reference at the N grid's points."""
-    if len(truth.cascades) != 1 or len(value.cascades) != 1:
+    if len(truth.fields) != 1 or len(value.fields) != 1:
         raise ValueError("the resolution error is defined for one cascade only (see whitecap.bench.errors)")
-    stride = truth.cascades[0]["height"].shape[0] // value.cascades[0]["height"].shape[0]
-    return field_errors(coarse(truth.cascades[0], stride), value.cascades[0])
+    stride = truth.height.shape[0] // value.height.shape[0]
+    return field_errors(coarse(truth.cascade(0), stride), value.cascade(0))

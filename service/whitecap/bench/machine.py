@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from importlib import metadata
 from pathlib import Path
 
+from whitecap.backend import opencl_identity
 from whitecap.runtime import DeviceInfo
 
 LIBRARIES = ("whitecap", "numpy", "pyopencl", "pocl-binary-distribution", "pyfftw", "pyvkfft", "matplotlib", "bpy")
@@ -54,6 +55,6 @@ def _version(name: str) -> str | None:
 def describe(devices: list[DeviceInfo]) -> Machine:
     versions = [("python", platform.python_version())]
     versions += [(name, v) for name in LIBRARIES if (v := _version(name))]
-    labels = tuple(f"{d.label}, driver {d.device.driver_version}" for d in devices)
+    labels = tuple(opencl_identity(d.label, d.device.driver_version) for d in devices)
     now = datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0).isoformat()
     return Machine(cpu_name(), os.cpu_count() or 1, labels, tuple(versions), now)

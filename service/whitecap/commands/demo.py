@@ -23,12 +23,12 @@ def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     with Ocean.from_settings(config.sea, config.ocean, device=args.device) as ocean:
         report = ocean.report()
-        print(f"device: {ocean.backend.runtime.info.label} ({ocean.backend.device_reason})")
+        print(f"device: {ocean.backend.identity()} ({ocean.backend.device_reason})")
         for key, value in report.as_dict().items():
             print(f"  {key}: {value}")
         reference = Ocean.from_settings(config.sea, config.ocean, backend="reference")
         t = 10.0
-        a, b = reference.frame(t, OUTPUTS), ocean.frame(t, OUTPUTS)
+        a, b = (o.frame(t, OUTPUTS, cascades=(0,)) for o in (reference, ocean))
         sigma = a.height.std() or 1.0
         print(f"float32 vs float64 at t={t}: height RMS/sigma {np.sqrt(np.mean((a.height - b.height) ** 2)) / sigma:.2e}, "
               f"max |dJ| {np.abs(a.jacobian - b.jacobian).max():.2e}")

@@ -92,8 +92,9 @@ def wind_for(wind_speed: float | None, hs: float) -> float:
 
 def scene_from_ocean(ocean: Ocean, t: float) -> Scene:
     frame = ocean.frame(t, CHANNELS)
-    cascades = tuple(CascadeTiles(patch, np.asarray(f["displacement"], float), np.asarray(f["normal"], float),
-                                  np.asarray(f["foam"], float)) for f, patch in zip(frame.cascades, frame.patches))
+    cascades = tuple(CascadeTiles(frame.patches[c], np.asarray(f["displacement"], float),
+                                  np.asarray(f["normal"], float), np.asarray(f["foam"], float))
+                     for c, f in frame.fields.items())
     sea = ocean.sea
     hs = ocean.report().hs_grid
     return Scene(float(t), cascades, wind_for(sea.wind_speed_u10, hs), float(sea.wind_direction), sea.depth, hs)

@@ -12,10 +12,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from whitecap.errors import WhitecapError
-
+from whitecap.ocean import Frame
 from whitecap.server.clock import SimClock
 from whitecap.server.ring import ShmRing
-from whitecap.server.simulation import Demand, SimFrame, Simulation, covers, merge
+from whitecap.server.simulation import Demand, Simulation, covers, merge
 from whitecap.server.stream import Mailbox, View, encode_frame
 
 log = logging.getLogger("whitecap.server")
@@ -51,7 +51,7 @@ class LiveLoop:
         self.sea_notice, self._announced = sea_notice, sim.sea_version
         self.ring, self.ring_channels, self.ring_rate = ring, ring_channels, ring_rate
         self.subscribers: dict[int, Subscriber] = {}
-        self.latest: SimFrame | None = None
+        self.latest: Frame | None = None
         self._latest_clock = -1
         self._latest_wall = -math.inf
         self._waiting: list[tuple[Demand, asyncio.Future]] = []
@@ -100,7 +100,7 @@ class LiveLoop:
     def wake(self) -> None:
         self._wake.set()
 
-    async def frame_now(self, demand: Demand) -> SimFrame:
+    async def frame_now(self, demand: Demand) -> Frame:
         """The live frame for the clock's present that holds demand: the latest one when it is still
         current, else the next tick's (which then computes demand too)."""
         if self._current(demand):
@@ -211,7 +211,7 @@ class LiveLoop:
         self._deliver(stale, frame, messages, time.monotonic())
         return True
 
-    def _compute(self, t: float, demand: Demand, index: int, views: set[View]) -> tuple[SimFrame, dict]:
+    def _compute(self, t: float, demand: Demand, index: int, views: set[View]) -> tuple[Frame, dict]:
         frame = self.sim.compute_live(t, demand, index)
         if self.ring is not None:
             arrays = {(c, name): frame.fields[c][name] for c in range(self.sim.cascade_count)
@@ -219,7 +219,7 @@ class LiveLoop:
             self.ring.publish(index, t, frame.sea_version, arrays)
         return frame, _encode_views(frame, views)
 
-    def _deliver(self, due: list[Subscriber], frame: SimFrame, messages: dict[View, bytes], now: float) -> None:
+    def _deliver(self, due: list[Subscriber], frame: Frame, messages: dict[View, bytes], now: float) -> None:
         if frame.sea_version > self._announced:
             self.announce_sea()
         if frame.sea_version < self._announced:
@@ -230,7 +230,7 @@ class LiveLoop:
                 subscriber.last_sent_at, subscriber.last_index = now, frame.index
         self._resolve_waiting(frame)
 
-    def _resolve_waiting(self, frame: SimFrame) -> None:
+    def _resolve_waiting(self, frame: Frame) -> None:
         still = []
         for demand, future in self._waiting:
             if future.done():
@@ -287,5 +287,5 @@ class LiveLoop:
         }
 
 
-def _encode_views(frame: SimFrame, views: set[View]) -> dict[View, bytes]:
+def _encode_views(frame: Frame, views: set[View]) -> dict[View, bytes]:
     return {view: encode_frame(frame, view) for view in views if covers(frame.demand, view.demand)}

@@ -11,8 +11,8 @@ from typing import Annotated
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, Strict
 
+from whitecap.ocean import Frame
 from whitecap.server.inputs import StrictSimTime
-from whitecap.server.simulation import SimFrame
 
 OUTPUTS = frozenset({"displacement", "normal"})
 FAR = 1.0e7  # m: beyond this float64 positions lose the millimetres the inversion works in
@@ -39,7 +39,7 @@ class Surface:
     patches: tuple[float, ...]
 
     @classmethod
-    def of(cls, frame: SimFrame) -> "Surface":
+    def of(cls, frame: Frame) -> "Surface":
         cascades = sorted(frame.fields)
         displacement = tuple(frame.fields[c]["displacement"] for c in cascades)
         normal = tuple(frame.fields[c]["normal"] for c in cascades)
@@ -106,7 +106,7 @@ def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray
     return x, y, np.hypot(x + d[:, 0] - px, y + d[:, 1] - py)
 
 
-def answer(frame: SimFrame, points: list[tuple[float, float]]) -> dict:
+def answer(frame: Frame, points: list[tuple[float, float]]) -> dict:
     """The JSON body of a query: per point height, displacement, normal, source x0 and residual."""
     p = np.asarray(points, np.float64)
     surface = Surface.of(frame)

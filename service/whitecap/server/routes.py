@@ -10,6 +10,7 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, StrictBool
 
 from whitecap.errors import WhitecapError
+from whitecap.ocean import Frame
 from whitecap.schema import CHANNELS
 from whitecap.sea import SeaState
 from whitecap.server import query, tiles
@@ -17,7 +18,6 @@ from whitecap.server.errors import with_prefix
 from whitecap.server.follower import leader_only
 from whitecap.server.inputs import StrictRate, StrictSimTime
 from whitecap.server.service import Service
-from whitecap.server.simulation import SimFrame
 from whitecap.settings import Output
 
 router = APIRouter(prefix="/v1")
@@ -126,7 +126,7 @@ async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.Til
     return Response(body, media_type=tiles.MEDIA[params.format], headers=headers)
 
 
-def _render(frame: SimFrame, channel: str, params: tiles.TileParams, region: tiles.Region,
+def _render(frame: Frame, channel: str, params: tiles.TileParams, region: tiles.Region,
             preview: tuple[float, float]) -> bytes:
     tile = tiles.cut(frame.fields[params.cascade][channel], region, channel)
     if not np.isfinite(tile).all():  # a bug, not the client's: never served, let alone cached as immutable
@@ -136,7 +136,7 @@ def _render(frame: SimFrame, channel: str, params: tiles.TileParams, region: til
     return tiles.encode(tile, params.format, params.dtype, meta, preview)
 
 
-def _tile_headers(service: Service, frame: SimFrame, channel: str, params: tiles.TileParams,
+def _tile_headers(service: Service, frame: Frame, channel: str, params: tiles.TileParams,
                   region: tiles.Region) -> dict[str, str]:
     patch = frame.patches[params.cascade]
     spacing = patch / service.sim.size

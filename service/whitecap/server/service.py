@@ -8,16 +8,15 @@ from contextlib import asynccontextmanager
 
 from whitecap.config import OceanConfig
 from whitecap.errors import WhitecapError
-from whitecap.ocean import Ocean
+from whitecap.ocean import Frame, Ocean
 from whitecap.schema import CHANNELS, published
-from whitecap.runtime import list_devices
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
 from whitecap.server.follower import FollowedClock, Follower
 from whitecap.server.loop import LiveLoop
 from whitecap.server.options import ServiceOptions
 from whitecap.server.ring import RingGeometry, ShmRing
-from whitecap.server.simulation import Demand, SimFrame, Simulation
+from whitecap.server.simulation import Demand, Simulation
 from whitecap.server.wallclock import make_clock
 
 
@@ -34,7 +33,7 @@ class Service:
         self._config_ids: dict[int, str] = {}
 
     async def open(self) -> None:
-        """Opens the OpenCL context (on the worker), then the ring, then starts the live loop."""
+        """Opens the engine (on the worker), then the ring, then starts the live loop."""
         await self.sim.open()
         name = self.options.shm_name
         if name is not None:
@@ -88,7 +87,7 @@ class Service:
         finally:
             self._pending -= 1
 
-    async def frame(self, t: float | None, demand: Demand) -> SimFrame:
+    async def frame(self, t: float | None, demand: Demand) -> Frame:
         """The frame at an explicit t (deterministic, archive ocean) or now (the live loop's)."""
         async with self._admitted():
             if t is None:
@@ -122,8 +121,15 @@ class Service:
         return {} if self.follower is None else {"follow": self.follower.report()}
 
     def device_label(self) -> str:
-        backend = self.sim.ocean().backend
-        return backend.runtime.info.label if backend.name == "opencl" else "numpy float64 reference"
+        return self.sim.ocean().backend.identity()
+
+    def devices(self) -> list[str]:
+        """The devices the service's backend could use (OpenCL's are listed only with that backend)."""
+        if self.options.backend != "opencl":
+            return [self.device_label()]
+        from whitecap.runtime import list_devices
+
+        return [d.label for d in list_devices()]
 
     def info(self) -> dict:
         ocean = self.sim.ocean()
@@ -132,7 +138,7 @@ class Service:
             "whitecap": self.sim.engine_identity()["whitecap"],
             "backend": backend.name,
             "device": self.device_label(),
-            "devices": [d.label for d in list_devices()],
+            "devices": self.devices(),
             "config": self.config.as_dict(),
             "config_id": self.config_id(),
             "sea_version": self.sim.sea_version,

@@ -7,18 +7,17 @@ pass round differently than one alone, and tiles must be the same bits in every 
 """
 
 import asyncio
-import platform
+import dataclasses
 from collections import OrderedDict
 from collections.abc import Callable, Iterable, Mapping
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass, field
 from typing import Any, TypeVar
 
 import numpy as np
 
 import whitecap
 from whitecap.config import OceanConfig
-from whitecap.ocean import Ocean
+from whitecap.ocean import Frame, Ocean
 from whitecap.sea import SeaState
 
 Demand = Mapping[int, frozenset[str]]  # cascade index -> outputs wanted of it
@@ -37,21 +36,6 @@ def merge(demands: Iterable[Demand]) -> dict[int, frozenset[str]]:
 
 def covers(have: Demand, want: Demand) -> bool:
     return all(outputs <= have.get(cascade, frozenset()) for cascade, outputs in want.items())
-
-
-@dataclass(frozen=True)
-class SimFrame:
-    """Float32 outputs per cascade of one time step. index is -1 for an explicit-t frame."""
-
-    index: int
-    t: float
-    sea_version: int
-    fields: Mapping[int, Mapping[str, np.ndarray]]
-    patches: tuple[float, ...] = field(default=())
-
-    @property
-    def demand(self) -> dict[int, frozenset[str]]:
-        return {cascade: frozenset(outputs) for cascade, outputs in self.fields.items()}
 
 
 class Lane:
@@ -180,12 +164,7 @@ class Simulation:
     def engine_identity(self) -> dict[str, str]:
         """What, besides the config, decides a tile's bits."""
         backend = self.ocean().backend
-        if backend.name == "opencl":
-            info = backend.runtime.info
-            device = f"{info.platform} / {info.name} / {backend.runtime.driver}"
-        else:
-            device = f"numpy {np.__version__} on {platform.machine()}"
-        return {"backend": backend.name, "device": device, "whitecap": whitecap.__version__}
+        return {"backend": backend.name, "device": backend.identity(), "whitecap": whitecap.__version__}
 
     # Everything below runs on a lane's thread.
 
@@ -200,40 +179,36 @@ class Simulation:
         self._lanes()[0].swap(ocean, version)
         self.sea_version = version
 
-    def compute_live(self, t: float, demand: Demand, index: int) -> SimFrame:
+    def compute_live(self, t: float, demand: Demand, index: int) -> Frame:
         lane = self._lanes()[0]
         ocean = lane.ocean
         assert ocean is not None
-        fields = {c: _float32(ocean.frame(t, tuple(sorted(outs)), cascades=(c,), index=index).cascades[0])
-                  for c, outs in demand.items()}
+        frame = ocean.compute(t, demand, index=index, dtype=np.float32)
         self.stats["live_frames"] += 1
         for c, outs in demand.items():
             for name in outs:
                 key = f"{c}:{name}"
                 self.computed[key] = self.computed.get(key, 0) + 1
-        return SimFrame(index, t, lane.version, fields, ocean.patches)
+        return dataclasses.replace(frame, sea_version=lane.version)
 
-    def compute_at(self, t: float, demand: Demand) -> SimFrame:
+    def compute_at(self, t: float, demand: Demand) -> Frame:
         """Outputs at an explicit time; each cascade computes exactly its outputs (cached)."""
         lane = self._lanes()[1]
         ocean = lane.ocean
         if ocean is None:
             raise RuntimeError("the simulation is not open")
+        keys = {c: (lane.version, float(t), c, tuple(sorted(outputs))) for c, outputs in demand.items()}
+        missing = {cascade: outputs for cascade, outputs in demand.items() if keys[cascade] not in self._cache}
+        self.stats["archive_hits"] += len(demand) - len(missing)
+        if missing:
+            computed = ocean.compute(t, missing, index=-1, dtype=np.float32)
+            for cascade in missing:
+                self._cache[keys[cascade]] = computed.cascade(cascade)
+            self.stats["archive_frames"] += len(missing)
         fields = {}
-        for cascade, outputs in demand.items():
-            key = (lane.version, float(t), cascade, tuple(sorted(outputs)))
-            if key in self._cache:
-                self._cache.move_to_end(key)
-                self.stats["archive_hits"] += 1
-            else:
-                frame = ocean.frame(t, key[3], cascades=(cascade,), index=-1)
-                self._cache[key] = _float32(frame.cascades[0])
-                self.stats["archive_frames"] += 1
-                while len(self._cache) > ARCHIVE_CACHE:
-                    self._cache.popitem(last=False)
+        for cascade, key in keys.items():
+            self._cache.move_to_end(key)
             fields[cascade] = self._cache[key]
-        return SimFrame(-1, float(t), lane.version, fields, ocean.patches)
-
-
-def _float32(outputs: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
-    return {name: np.asarray(array, np.float32) for name, array in outputs.items()}
+        while len(self._cache) > ARCHIVE_CACHE:
+            self._cache.popitem(last=False)
+        return Frame(float(t), -1, fields, ocean.patches, lane.version)

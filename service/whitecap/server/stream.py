@@ -11,8 +11,8 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from whitecap.ocean import Frame
 from whitecap.schema import CHANNELS
-from whitecap.server.simulation import SimFrame
 from whitecap.server.tiles import NUMPY, Region, cut
 from whitecap.settings import OUTPUTS, Output
 
@@ -68,7 +68,7 @@ def _samples(array: np.ndarray, name: str, view: View) -> np.ndarray:
     return np.ascontiguousarray(array, NUMPY[view.dtype])
 
 
-def encode_frame(frame: SimFrame, view: View) -> bytes:
+def encode_frame(frame: Frame, view: View) -> bytes:
     arrays = [(c, name, _samples(frame.fields[c][name], name, view)) for c in view.cascades for name in view.channels]
     header_bytes = FRAME_HEADER.size + ENTRY.size * len(arrays)
     parts, entries, at = [], [], header_bytes
