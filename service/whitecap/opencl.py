@@ -72,6 +72,16 @@ class FoamStepArgs(KernelArgs):
 
 
 @dataclass(frozen=True)
+class FrameOutputs:
+    """A frame's output arrays; where the device shares host memory, all parts of one lent host block under one
+    buffer, made readable by one map."""
+
+    arrays: dict[str, np.ndarray]
+    block: np.ndarray | None = None
+    buffer: cl.Buffer | None = None
+
+
+@dataclass(frozen=True)
 class PackingBuffers:
     packing: Packing
     weights_g: cl.Buffer
@@ -181,7 +191,8 @@ class OpenCLBackend:
             return [{} for _ in cascades]
         foam = mix if "foam" in outputs and 0 in cascades else None
         lo, hi = min(cascades), max(cascades)
-        blocks = self._blocks(outputs, hi - lo + 1, half)
+        frame = self._frame_outputs(outputs, hi - lo + 1, half)
+        blocks = frame.arrays
         fields = required_fields(outputs | ({"jacobian"} if foam else set()), self.settings.normals,
                                  self.settings.chop)
         packing = self._packing(fields)
@@ -189,38 +200,48 @@ class OpenCLBackend:
             shown = (max(first, lo), min(first + count, hi + 1))  # the chunk's cascades with outputs
             views = {name: block[shown[0] - lo:shown[1] - lo] for name, block in blocks.items()}
             if not foam and self.fuses_height(outputs):
-                self._outputs(views, lambda out: self._transform(t, first, count, packing, (out["height"], half)))
+                self._outputs(frame, views, lambda out: self._transform(t, first, count, packing,
+                                                                        (out["height"], half)))
                 continue
             self._transform(t, first, count, packing)
             if foam:
                 self._add_strain(first, count, packing)
             if shown[0] < shown[1]:
-                self._outputs(views, lambda out: self._surface(shown[0], shown[1] - shown[0], first, packing,
-                                                               outputs, foam, half, out))
+                self._outputs(frame, views, lambda out: self._surface(shown[0], shown[1] - shown[0], first,
+                                                                      packing, outputs, foam, half, out))
+        if frame.buffer is not None:
+            self.runtime.record("download", self.runtime.mapped_for_reading(frame.buffer, frame.block))
         self.runtime.queue.finish()
         if "foam" in outputs:  # cascade 0 carries the whole surface's foam
             blocks["foam"][(1 if foam else 0):] = 0
         return [{name: block[c - lo] for name, block in blocks.items()} for c in cascades]
 
-    def _blocks(self, outputs: frozenset[str], count: int, half: bool) -> dict[str, np.ndarray]:
+    def _frame_outputs(self, outputs: frozenset[str], count: int, half: bool) -> "FrameOutputs":
         """A (count, N, N[, components]) host array per output, for the cascades from the first chosen."""
-        n, dtype = self.size, np.float16 if half else np.float32
+        n, dtype = self.size, np.dtype(np.float16 if half else np.float32)
         shapes = {name: (count, n, n) if CHANNELS[name] == 1 else (count, n, n, CHANNELS[name]) for name in outputs}
-        if self.runtime.shares_host_memory:
-            return {name: self.runtime.host_output(shape, dtype) for name, shape in shapes.items()}
-        return {name: np.empty(shape, dtype) for name, shape in shapes.items()}
+        if not self.runtime.shares_host_memory:
+            return FrameOutputs({name: np.empty(shape, dtype) for name, shape in shapes.items()})
+        sizes = {name: math.prod(shape) * dtype.itemsize for name, shape in shapes.items()}
+        block = self.runtime.host_output((sum(sizes.values()),), np.uint8)
+        arrays, at = {}, 0
+        for name, shape in shapes.items():
+            arrays[name] = block[at:at + sizes[name]].view(dtype).reshape(shape)
+            at += sizes[name]
+        return FrameOutputs(arrays, block, self.runtime.host_buffer(block))
 
-    def _outputs(self, views: dict[str, np.ndarray], enqueue) -> None:
-        """enqueue(out) with out the output buffers (over the views' memory where the device shares it), then
-        the views made readable: mapped, or copied back."""
-        rt, q = self.runtime, self.runtime.queue
-        mapped = {name: rt.host_buffer(view) for name, view in views.items()} if rt.shares_host_memory else {}
-        enqueue({**self.outputs_g, **mapped})
+    def _outputs(self, frame: "FrameOutputs", views: dict[str, np.ndarray], enqueue) -> None:
+        """enqueue(out) with out the output buffers: parts of the frame's buffer over the views where the device
+        shares host memory (read after the frame's one map), else the device's, copied back into the views."""
+        if frame.buffer is not None:
+            start = frame.block.ctypes.data
+            enqueue({**self.outputs_g, **{name: frame.buffer.get_sub_region(view.ctypes.data - start, view.nbytes)
+                                          for name, view in views.items()}})
+            return
+        enqueue(self.outputs_g)
         for name, view in views.items():
-            if name in mapped:
-                rt.record("download", rt.mapped_for_reading(mapped[name], view))
-            else:
-                rt.record("download", cl.enqueue_copy(q, view, self.outputs_g[name], is_blocking=False))
+            self.runtime.record("download", cl.enqueue_copy(self.runtime.queue, view, self.outputs_g[name],
+                                                            is_blocking=False))
 
     def _surface(self, shown: int, count: int, first: int, packing: PackingBuffers, outputs: frozenset[str],
                  mix: FoamMix | None, half: bool, out: dict[str, cl.Buffer]) -> None:
