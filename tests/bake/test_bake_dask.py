@@ -10,12 +10,23 @@ import pytest
 from bake_helpers import bake_args, run_bake, tree
 
 
+def serial_beside(out: Path, args: list[str]) -> subprocess.Popen:
+    """The serial bake of the same command, run beside the distributed one: both mostly start up."""
+    return subprocess.Popen([sys.executable, "-m", "whitecap.cli", "bake", str(out), *args], stderr=subprocess.PIPE,
+                            text=True)
+
+
+def assert_baked(serial: subprocess.Popen) -> None:
+    _, errors = serial.communicate(timeout=300)
+    assert serial.returncode == 0, errors
+
+
 def test_two_local_workers_bake_the_same_bytes_as_one_process(tmp_path, device):
     args = bake_args(device, "--cascades", "2", "--start", "100", frames=13)
-    serial = run_bake(tmp_path / "serial", *args)
-    assert serial.returncode == 0, serial.stderr
+    serial = serial_beside(tmp_path / "serial", args)
     dask = run_bake(tmp_path / "dask", *args, "--workers", "2")
     assert dask.returncode == 0, dask.stderr
+    assert_baked(serial)
     assert tree(tmp_path / "dask") == tree(tmp_path / "serial")
 
 
@@ -63,10 +74,10 @@ def scheduler(tmp_path):
 
 def test_an_existing_cluster_bakes_the_same_bytes(tmp_path, device, scheduler):
     args = bake_args(device, frames=9)
-    serial = run_bake(tmp_path / "serial", *args)
-    assert serial.returncode == 0, serial.stderr
+    serial = serial_beside(tmp_path / "serial", args)
     remote = run_bake(tmp_path / "remote", *args, "--scheduler", scheduler)
     assert remote.returncode == 0, remote.stderr
+    assert_baked(serial)
     assert tree(tmp_path / "remote") == tree(tmp_path / "serial")
 
 
