@@ -3,9 +3,13 @@
 - horizon_contrast: (sky - sea) / sky of the mean luminance just above and just below the horizon.
 - tiling: the largest autocorrelation of the high-passed sea at shifts of 30-300 px (at 1280 px wide;
   scaled with the width), where a patch that repeats shows as a peak at its period.
-- contrast_drop: the largest ratio of local contrast between a band of 12 rows and the next band up
-  towards the horizon: a ring of detail and a featureless band past it show as a sudden drop.
+- contrast_drop: the largest ratio of local contrast between a band of 12 rows (in a picture 270 rows
+  high; scaled with the height) and the next band up towards the horizon: a ring of detail and a
+  featureless band past it show as a sudden drop.
 - glint_holes: the fraction of the glitter's core in dark holes wider than the gaps between sparkles.
+- flicker: 1 - the correlation between two frames dt apart of the high-passed sea in the rows that see it
+  15-40 m away; implied_flicker: what the waves' own motion gives the finest waves shown there (moving at
+  their phase speed, carried by the longer waves), while detail that aliases changes far more.
 """
 
 import math
@@ -15,6 +19,9 @@ import numpy as np
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 REFERENCE_WIDTH = 1280
 BAND = 12
+BAND_HEIGHT = 270  # the picture height BAND is given for
+GRAVITY = 9.81
+FLICKER_BAND = (15.0, 40.0)  # m from the eye
 
 
 def luminance(image: np.ndarray) -> np.ndarray:
@@ -71,14 +78,19 @@ def tiling(image: np.ndarray, horizon: float) -> float:
     return float(max(correlation[wanted].max(), flipped[wanted].max()))
 
 
+def band_rows(height: int) -> int:
+    return max(int(round(BAND * height / BAND_HEIGHT)), 4)
+
+
 def band_contrasts(image: np.ndarray, horizon: float, margin: int = 6) -> np.ndarray:
-    """Local contrast (std of the high-passed luminance over its mean) of 12-row bands, from the bottom up."""
+    """Local contrast (std of the high-passed luminance over its mean) of bands of band_rows, from the bottom up."""
     light = luminance(image)
     detail = high_pass(light, 3.0)
     top = max(int(math.ceil(horizon)), 0) + margin
+    band = band_rows(image.shape[0])
     bands = []
-    for bottom in range(image.shape[0], top + BAND - 1, -BAND):
-        rows = slice(bottom - BAND, bottom)
+    for bottom in range(image.shape[0], top + band - 1, -band):
+        rows = slice(bottom - band, bottom)
         bands.append(detail[rows].std() / max(light[rows].mean(), 1.0))
     return np.array(bands)
 
@@ -96,3 +108,25 @@ def glint_holes(image: np.ndarray, horizon: float) -> float:
     wide, narrow = blur(light, 8.0), blur(light, 2.0)
     core = wide >= 0.5 * wide.max()
     return float((narrow[core] < 0.5 * wide[core]).mean())
+
+
+def distance_rows(height: int, pitch: float, fov: float, altitude: float, near: float, far: float) -> slice:
+    """Rows that see the flat sea between near and far metres from an eye at this altitude."""
+    def row(distance: float) -> float:
+        below_axis = math.atan2(altitude, distance) + math.radians(pitch)
+        return height / 2.0 * (1.0 + math.tan(below_axis) / math.tan(math.radians(fov / 2.0)))
+    return slice(max(int(math.ceil(row(far))), 0), min(int(row(near)), height))
+
+
+def flicker(first: np.ndarray, second: np.ndarray, rows: slice) -> float:
+    """1 - normalised correlation of the high-passed luminance of two frames over these rows."""
+    a, b = (high_pass(luminance(image), 2.0)[rows] for image in (first, second))
+    a, b = a - a.mean(), b - b.mean()
+    return float(1.0 - (a * b).sum() / math.sqrt((a * a).sum() * (b * b).sum()))
+
+
+def implied_flicker(wavelength: float, drift: float, dt: float) -> float:
+    """1 - cos(k (c + u) dt): how far a deep-water wave of this length decorrelates in dt, moving at its phase
+    speed c and carried by the surface's rms velocity u (the longer waves' orbits)."""
+    k = 2.0 * math.pi / wavelength
+    return 1.0 - math.cos(min(k * (math.sqrt(GRAVITY / k) + drift) * dt, math.pi))

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from whitecap.render.lighting import Optics, Surface, foam_radiance, glint, mean_fresnel, normalise, shade_water
-from whitecap.render.lighting_vectors import foam_vectors, vectors
+from whitecap.render.lighting_vectors import air_vectors, foam_vectors, vectors
 from whitecap.render.mips import pyramid, sample_tile
 from whitecap.render.sky import Sun, sky_levels
 
@@ -34,6 +34,9 @@ def test_python_reproduces_the_shared_vectors():
     stored_foam = json.loads(VECTORS.read_text())["foam"]
     for old, new in zip(stored_foam, foam_vectors(), strict=True):
         np.testing.assert_allclose(new["cover"], old["cover"], rtol=1e-9, atol=1e-12)
+    for old, new in zip(json.loads(VECTORS.read_text())["air"], air_vectors(), strict=True):
+        for name in ("sky", "hazed", "sea_distance"):
+            np.testing.assert_allclose(new[name], old[name], rtol=1e-9, atol=1e-12)
 
 
 class QuietHandler(http.server.SimpleHTTPRequestHandler):
@@ -66,11 +69,17 @@ def parity_page(browser, repo_server):
     page.close()
 
 
-def test_the_glsl_lighting_gives_the_same_radiance(parity_page):
+def glsl_results(parity_page, key: str, function: str) -> tuple[list[dict], list[dict]]:
+    """The shared vectors under `key`, and what the page's window.<function> gives for them."""
     page, errors = parity_page
-    cases = json.loads(VECTORS.read_text())["cases"]
-    results = page.evaluate("(cases) => window.parity(cases)", cases)
+    cases = json.loads(VECTORS.read_text())[key]
+    results = page.evaluate(f"(cases) => window.{function}(cases)", cases)
     assert not errors, errors
+    return cases, results
+
+
+def test_the_glsl_lighting_gives_the_same_radiance(parity_page):
+    cases, results = glsl_results(parity_page, "cases", "parity")
     worst_relative, worst_display = 0.0, 0
     for case, result in zip(cases, results):
         want, got = np.asarray(case["radiance"]), np.asarray(result["radiance"])
@@ -83,13 +92,18 @@ def test_the_glsl_lighting_gives_the_same_radiance(parity_page):
 
 
 def test_the_glsl_foam_streaks_are_the_same(parity_page):
-    page, errors = parity_page
-    cases = json.loads(VECTORS.read_text())["foam"]
-    results = page.evaluate("(cases) => window.parityFoam(cases)", cases)
-    assert not errors, errors
+    cases, results = glsl_results(parity_page, "foam", "parityFoam")
     for case, result in zip(cases, results, strict=True):
         np.testing.assert_allclose(result["detail"], case["detail"], atol=2e-3)
         np.testing.assert_allclose(result["cover"], case["cover"], atol=2e-2)
+
+
+def test_the_glsl_sky_air_and_curved_sea_are_the_same(parity_page):
+    cases, results = glsl_results(parity_page, "air", "parityAir")
+    for case, result in zip(cases, results, strict=True):
+        for name in ("sky", "hazed"):
+            np.testing.assert_allclose(result[name], case[name], rtol=2e-3, atol=1e-4, err_msg=f"{name} {case['sun']}")
+        np.testing.assert_allclose(result["seaDistance"], case["sea_distance"], rtol=2e-3, err_msg=f"{case['altitude']} m")
 
 
 def surface(view_elevation: float, slope=(0.0, 0.0), variance=(0.01, 0.01), foam=0.0, count: int = 1) -> Surface:

@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 SCREENS = Path("/tmp/whitecap-screens")
-SIZE = {"width": 480, "height": 270}
+SIZE = {"width": 320, "height": 180}  # software GL: small pictures keep the tier quick
 WAIT_MS = 90_000
 VIEWS = {  # name: (x, y, z, yaw, pitch)
     "altitude_2m": (0.0, 0.0, 2.0, 0.0, -4.0),

@@ -62,7 +62,7 @@ class App {
     this.water = new Water(info);
     this.renderer.allocate(this.water.size, this.water.cascades.length);
     fillPanel(this.form, sea.sea, this.sun);
-    const normals = await Promise.all(this.water.cascades.map((c) => this.service.tile('normal', c.index, this.fixedT, 1)));
+    const normals = await Promise.all(this.water.cascades.map((c) => this.service.tile('normal', c.index, this.fixedT, this.water.configId, 1)));
     normals.forEach(({ tile }) => this.water.setVariance(tile.cascade, tile));
     this.state.seaVersion = this.water.seaVersion;
   }
@@ -115,7 +115,7 @@ class App {
   async fetchFixed() {
     const t = this.fixedT;
     const missing = this.shown.filter((c) => !this.water.complete(c) || this.water.tiles[c].t !== t);
-    const request = Promise.all(missing.flatMap((c) => DRAWN_CHANNELS.map((name) => this.service.tile(name, c, t))));
+    const request = Promise.all(missing.flatMap((c) => DRAWN_CHANNELS.map((name) => this.service.tile(name, c, t, this.water.configId))));
     this.pending = request;
     const answers = await request.catch((error) => this.fail(error.message));
     if (this.pending !== request || !answers) return;

@@ -3,15 +3,18 @@ import { basis, projectedGrid } from './projgrid.js';
 import { levelCount, pyramid } from './mips.js';
 import { foamLattice, OPTICS } from './optics.js';
 import { BACKGROUND_FRAGMENT, BACKGROUND_VERTEX, MAX_CASCADES, OCEAN_FRAGMENT, OCEAN_VERTEX } from './shaders/ocean.js';
-import { skyMap, sunDirection, sunIrradiance } from './sky.js';
+import { atmosphere } from './atmosphere.js';
+import { skyMap, skyZenith, sunDirection, sunIrradiance } from './sky.js';
 import { floats, slopeMoments } from './tiles.js';
 import { tilingOrigin } from './tiling.js';
 
-// Texture arrays (one layer per cascade, every mip level) and what each holds of a tile.
+// Texture arrays (one layer per cascade, every mip level) and what each holds of a tile. Float32 where it
+// filters (OES_texture_float_linear): software GL samples it much faster than float16, which it converts
+// at every read.
 const TEXTURES = {
-  displacement: { internal: 'RGB16F', format: 'RGB', components: 3, texels: floats },
-  moments: { internal: 'RGBA16F', format: 'RGBA', components: 4, texels: slopeMoments },
-  foam: { internal: 'R16F', format: 'RED', components: 1, texels: floats },
+  displacement: { internal: ['RGB32F', 'RGB16F'], format: 'RGB', components: 3, texels: floats },
+  moments: { internal: ['RGBA32F', 'RGBA16F'], format: 'RGBA', components: 4, texels: slopeMoments },
+  foam: { internal: ['R32F', 'R16F'], format: 'RED', components: 1, texels: floats },
 };
 const TEXTURE_OF = { displacement: 'displacement', normal: 'moments', foam: 'foam' };  // tile channel: texture
 const UNITS = { uSky: 0, uDisplacement: 1, uMoments: 2, uFoam: 3 };
@@ -61,6 +64,7 @@ export class Renderer {
     const gl = this.gl;
     this.sun = sunDirection(elevation, azimuth);
     this.sunIrradiance = sunIrradiance(this.sun);
+    this.skyZenith = skyZenith(this.sun);
     const sky = skyMap(this.sun);
     this.skyIrradiance = sky.irradiance;
     // Reflections read the sky's mip levels, blurred by the slopes a pixel does not resolve.
@@ -85,7 +89,7 @@ export class Renderer {
       if (this.textures[name]) gl.deleteTexture(this.textures[name]);
       const texture = gl.createTexture();
       gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, levelCount(size), gl[internal], size, size, layers);
+      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, levelCount(size), gl[internal[this.linearFloat ? 0 : 1]], size, size, layers);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.REPEAT);
@@ -157,6 +161,12 @@ export class Renderer {
     gl.uniform1f(at('uFoamAlbedo'), OPTICS.foamAlbedo);
     gl.uniform1f(at('uExposure'), OPTICS.exposure);
     gl.uniform1f(at('uDepth'), this.depth ?? -1);
+    gl.uniform3fv(at('uSkyZenith'), this.skyZenith);
+    const air = atmosphere(this.altitude ?? 0);
+    gl.uniform3fv(at('uHaze'), air.extinction);
+    gl.uniform1f(at('uDipSine'), air.dipSine);
+    gl.uniform1f(at('uReach'), air.reach);
+    gl.uniform1f(at('uEyeRadius'), air.eyeRadius);
     gl.uniform1i(at('uSky'), UNITS.uSky);
   }
 
@@ -165,6 +175,7 @@ export class Renderer {
     const gl = this.gl;
     this.resize();
     this.depth = water.depth;
+    this.altitude = camera.position[2];
     const aspect = this.canvas.width / this.canvas.height;
     const view = { ...camera, aspect };
     const grid = projectedGrid(view, water.bounds);

@@ -26,10 +26,12 @@ export class Service {
     return this.json('/v1/sea', { method: 'PUT', headers, body: JSON.stringify(fields) });
   }
 
-  // One channel of one cascade at sim time t (null: now), as a tile.
-  async tile(channel, cascade, t, lod = 0, dtype = 'f16') {
+  // One channel of one cascade at sim time t (null: now), as a tile. A tile at a given t is cached as
+  // immutable, so its URL names the sea state (config) it belongs to.
+  async tile(channel, cascade, t, config, lod = 0, dtype = 'f16') {
     const query = new URLSearchParams({ format: 'raw', dtype, cascade: String(cascade), lod: String(lod) });
     if (t !== null) query.set('t', String(t));
+    if (t !== null && config) query.set('config', config);
     const response = await fetch(`${this.base}/v1/tiles/${channel}?${query}`);
     if (!response.ok) {
       const body = await response.json().catch(() => ({}));

@@ -18,6 +18,7 @@ export class Water {
     this.windDirection = sea.wind_direction ?? 0;
     this.depth = sea.depth ?? null;
     this.seaVersion = info.sea_version;
+    this.configId = info.config_id;  // pins cached tile URLs to this sea state
     this.variances = this.cascades.map(() => [0, 0]);
     this.tiles = this.cascades.map(() => ({}));
     this.t = null;

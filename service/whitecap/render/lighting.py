@@ -225,8 +225,12 @@ def foam_radiance(n: np.ndarray, sun: np.ndarray, sky: np.ndarray, optics: Optic
                                            + sky_irradiance(sky))
 
 
+LUMA = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709 luminance of linear (R, G, B)
+
+
 def tonemap(radiance: np.ndarray, exposure: float) -> np.ndarray:
-    """Linear radiance to 8-bit display values: Reinhard's x / (1 + x) of x = exposure L, then gamma 2.2."""
+    """Linear radiance to 8-bit display values: x = exposure L scaled by Reinhard's 1 / (1 + Y) of its luminance
+    Y (so hues keep their saturation as they brighten), clipped, then gamma 2.2."""
     x = exposure * np.maximum(radiance, 0.0)
-    display = (x / (1.0 + x)) ** (1.0 / 2.2)
+    display = np.clip(x / (1.0 + x @ LUMA)[..., None], 0.0, 1.0) ** (1.0 / 2.2)
     return np.round(np.nan_to_num(display, nan=0.0) * 255.0).astype(np.uint8)

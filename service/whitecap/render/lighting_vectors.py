@@ -1,5 +1,6 @@
 """Shared test vectors of the water lighting: per sun and sea floor, pixels (slope, unresolved slope
-variance, view, level, foam) in and radiance out, written by this module and checked by both
+variance, view, level, foam) in and radiance out; per sun and eye altitude, the sky along directions, the
+air's aerial perspective and the distance to the curved sea; written by this module and checked by both
 tests/render/test_render_lighting.py and the GLSL twin in headless Chromium (tests/render/lighting_parity.html).
 Regenerate: python -m whitecap.render.lighting_vectors tests/render/lighting_vectors.json"""
 
@@ -10,9 +11,10 @@ from pathlib import Path
 
 import numpy as np
 
+from whitecap.render.atmosphere import aerial_perspective, horizon_dip_sine, sea_distance
 from whitecap.render.foam_detail import foam_cover, foam_detail, lattice_offset
 from whitecap.render.lighting import Optics, Surface, shade_water, tonemap
-from whitecap.render.sky import Sun, sky_levels
+from whitecap.render.sky import Sun, sky_levels, sky_radiance
 
 SUNS = ((25.0, 0.0), (4.0, 130.0), (70.0, 250.0), (-3.0, 40.0))  # (elevation, azimuth), degrees
 DEPTHS = (None, 6.0)
@@ -69,8 +71,39 @@ def foam_vectors() -> list[dict]:
     return cases
 
 
+ALTITUDES = (3.0, 50.0, 5000.0)  # m
+
+
+def unit_vectors(rng: np.random.Generator, count: int) -> np.ndarray:
+    v = rng.normal(size=(count, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def air_vectors() -> list[dict]:
+    """The sky along directions all round, then for eyes at ALTITUDES radiance seen through the air at
+    distances of 10 m to 300 km, and the distance to the sea along rays below the horizon."""
+    rng = np.random.default_rng(SEED + 2)
+    cases = []
+    for elevation, azimuth in SUNS:
+        sun = Sun(elevation, azimuth).direction
+        for altitude in ALTITUDES:
+            directions = unit_vectors(rng, PIXELS)
+            directions[:4] = [sun, (sun + [0.0, 0.0, 0.02]) / np.linalg.norm(sun + [0.0, 0.0, 0.02]),
+                              [0.0, 0.0, 1.0], [0.0, 0.0, -1.0]]
+            radiance = rng.uniform(0.0, 2.0, (PIXELS, 3))
+            distance = np.exp(rng.uniform(np.log(10.0), np.log(3e5), PIXELS))
+            down = horizon_dip_sine(altitude) + np.exp(rng.uniform(np.log(1e-5), 0.0, PIXELS))
+            down = np.minimum(down, 1.0)
+            cases.append({"sun": [elevation, azimuth], "altitude": altitude, "direction": directions.tolist(),
+                          "sky": sky_radiance(directions, sun).tolist(), "radiance": radiance.tolist(),
+                          "distance": distance.tolist(),
+                          "hazed": aerial_perspective(radiance, directions, distance, sun, altitude).tolist(),
+                          "down": down.tolist(), "sea_distance": sea_distance(down, altitude).tolist()})
+    return cases
+
+
 def main(argv: list[str]) -> int:
-    Path(argv[0]).write_text(json.dumps({"cases": vectors(), "foam": foam_vectors()}) + "\n")
+    Path(argv[0]).write_text(json.dumps({"cases": vectors(), "foam": foam_vectors(), "air": air_vectors()}) + "\n")
     return 0
 
 

@@ -1,14 +1,16 @@
 """The offscreen renderer in NumPy: the viewer's pipeline on the CPU. Vertex stage: projected grid,
 displacement from the tiles filtered to each grid cell, waterline clamp; raster; fragment stage: slope
 moments and foam coverage from the tiles' mip levels at each pixel's undisplaced position and
-footprint, then the paper's lighting. What no triangle covers is sky above the horizon and, below it,
-the sea beyond the far plane lit by the BRDF alone, with every cascade's variance in it."""
+footprint, then the paper's lighting, seen through the air. The sea is curved: it falls below the plane
+with distance, so what no triangle covers is sky above the dipped horizon and, below it, the sea beyond
+the far plane lit by the BRDF alone, with every cascade's variance in it."""
 
 from dataclasses import dataclass, replace
 from typing import ClassVar
 
 import numpy as np
 
+from whitecap.render.atmosphere import aerial_perspective, curvature_drop, horizon_dip_sine, sea_distance
 from whitecap.render.base import View
 from whitecap.render.foam_detail import foam_cover, foam_detail, lattice_offset
 from whitecap.render.lighting import Surface, flat_surface, footprint_lod, normalise, roughness_floor, shade_water, tonemap
@@ -55,8 +57,12 @@ class NumpyRenderer:
             offset = np.array(camera.offset)
             world[water] = base[:, :2] + offset
             surface = fragment_surface(scene, base, displaced, camera.eye, offset, pixel_angle)
-            radiance[water] = shade_water(surface, sun, sky, floor, view.optics, scene.depth)
-        radiance[~water] = background(directions[~water], sun, sky, floor, slopes.sum(axis=0), view, scene.depth)
+            to_water = displaced - camera.eye
+            distance = np.linalg.norm(to_water, axis=1)
+            radiance[water] = aerial_perspective(shade_water(surface, sun, sky, floor, view.optics, scene.depth),
+                                                 to_water / distance[:, None], distance, sun, camera.eye[2])
+        radiance[~water] = background(directions[~water], sun, sky, floor, slopes.sum(axis=0), view, scene.depth,
+                                      camera.eye[2])
         return Layers(tonemap(radiance, view.optics.exposure), radiance, water, world, directions)
 
 
@@ -68,14 +74,15 @@ def pixel_directions(grid: Grid, eye: np.ndarray, width: int, height: int) -> np
 
 
 def background(directions: np.ndarray, sun: np.ndarray, sky: tuple[np.ndarray, ...], floor: np.ndarray,
-               variance: np.ndarray, view: View, depth: float | None) -> np.ndarray:
-    """The sky along directions (n, 3), and the sea past the grid: every cascade's variance in the BRDF, as
-    their coarsest levels give."""
-    up = directions[..., 2] >= 0.0
+               variance: np.ndarray, view: View, depth: float | None, altitude: float) -> np.ndarray:
+    """The sky along directions (n, 3) above the dipped horizon, and below it the sea past the grid: every
+    cascade's variance in the BRDF, as their coarsest levels give, through the air to the sphere."""
+    up = directions[..., 2] >= -horizon_dip_sine(altitude)
     radiance = np.empty(directions.shape)
     radiance[up] = sky_radiance(directions[up], sun) + sun_disc(directions[up], sun)
-    down = ~up
-    radiance[down] = shade_water(flat_surface(-directions[down], variance), sun, sky, floor, view.optics, depth)
+    down = directions[~up]
+    sea = shade_water(flat_surface(-down, variance), sun, sky, floor, view.optics, depth)
+    radiance[~up] = aerial_perspective(sea, down, sea_distance(-down[:, 2], altitude), sun, altitude)
     return radiance
 
 
@@ -129,7 +136,8 @@ def surface_pixels(scene: Scene, grid: Grid, camera, width: int, height: int, pi
     offset = np.array(camera.offset)
     base = grid_points(grid.corners, u, v)
     moved = displace_filtered(scene, base, offset, camera.eye, GRID_STEP * pixel_angle)
-    displaced = waterline_clamp(scene, moved, base, grid, camera.eye, offset)
+    level = waterline_clamp(scene, moved, base, grid, camera.eye, offset)
+    displaced = level - np.stack([np.zeros(len(base)), np.zeros(len(base)), curvature_drop(base[:, 0], base[:, 1])], -1)
     clip = np.concatenate([displaced, np.ones((len(displaced), 1))], axis=1) @ grid.view_projection.T
     w = clip[:, 3]
     safe_w = np.where(w > 0.0, w, 1.0)
@@ -157,4 +165,5 @@ def fragment_surface(scene: Scene, base: np.ndarray, displaced: np.ndarray, eye:
             foam = read[:, 4]
     detail = foam_detail(base[:, :2], lattice_offset(offset, scene.wind_direction), scene.wind_direction)
     footprint = distance * pixel_angle / np.sqrt(np.maximum(np.abs(view[:, 2]), 1e-3))
-    return Surface(slope, variance, view, displaced[:, 2], foam_cover(foam, detail, footprint))
+    level = displaced[:, 2] + curvature_drop(base[:, 0], base[:, 1])  # the height over the sea's own mean level
+    return Surface(slope, variance, view, level, foam_cover(foam, detail, footprint))

@@ -1,6 +1,10 @@
-"""A procedural clear sky (single scattering in a flat, homogeneous atmosphere), and its spherical
-(latitude-longitude) projection, the texture the water's reflections read (paper section 4).
-Mirrored by clients/web/js/sky.js."""
+"""The clear sky: Preetham, Shirley and Smits' analytic daylight model (1999) for the sky's radiance, the sun
+dimmed by the air it crosses, and the sky's spherical (latitude-longitude) projection, the texture the
+water's reflections read (paper section 4). Mirrored by clients/web/js/sky.js.
+
+Preetham: each of the CIE luminance Y and chromaticities x, y is its zenith value times Perez's
+F(theta, gamma) / F(0, theta_sun), theta the view's zenith angle and gamma its angle to the sun, with
+F = (1 + A e^(B / cos theta)) (1 + C e^(D gamma) + E cos^2 gamma) and A..E linear in the turbidity."""
 
 import math
 from dataclasses import dataclass
@@ -11,11 +15,24 @@ from whitecap.render.mips import blend_levels, pyramid
 
 RAYLEIGH_DEPTH = np.array([0.0464, 0.108, 0.265])  # zenith optical depth of air, per (R, G, B)
 MIE_DEPTH = 0.012  # zenith optical depth of haze
-MIE_G = 0.76  # Henyey-Greenstein asymmetry of haze
 SUN_IRRADIANCE = 20.0  # above the atmosphere, in the renderers' radiance unit
 SUN_SOLID_ANGLE = 6.8e-5  # sr (0.27 degree radius)
 HORIZON_AIRMASS = 0.04  # airmass = 1 / (max(z, 0) + this): about 25 at the horizon
 SKY_MAP_SIZE = (128, 256)  # (rows, columns) of the latitude-longitude map
+
+TURBIDITY = 2.5  # Preetham's T: a clear sky over the sea
+PEREZ_SLOPE = np.array([[0.1787, -0.0193, -0.0167], [-0.3554, -0.0665, -0.0950], [-0.0227, -0.0004, -0.0079],
+                        [0.1206, -0.0641, -0.0441], [-0.0670, -0.0033, -0.0109]])  # A..E per turbidity, for (Y, x, y)
+PEREZ_OFFSET = np.array([[-1.4630, -0.2592, -0.2608], [0.4275, 0.0008, 0.0092], [5.3251, 0.2125, 0.2102],
+                         [-2.5771, -0.8989, -1.6537], [0.3703, 0.0452, 0.0529]])
+ZENITH_X = np.array([[0.00166, -0.00375, 0.00209, 0.0], [-0.02903, 0.06377, -0.03202, 0.00394],
+                     [0.11693, -0.21196, 0.06052, 0.25886]])  # rows: T^2, T, 1; columns: theta_sun^3 .. 1
+ZENITH_Y = np.array([[0.00275, -0.00610, 0.00317, 0.0], [-0.04214, 0.08970, -0.04153, 0.00516],
+                     [0.15346, -0.26756, 0.06670, 0.26688]])
+XYZ_TO_RGB = np.array([[3.2406, -1.5372, -0.4986], [-0.9689, 1.8758, 0.0415], [0.0557, -0.2040, 1.0570]])  # linear sRGB
+LUMINANCE_UNIT = 8.0  # kcd/m^2 per radiance unit: near the real ratio of the sky to the sun (SUN_IRRADIANCE)
+HORIZON_COSINE = 0.01  # added to cos(theta), so that e^(B / cos theta) stays finite at the horizon
+TWILIGHT = 6.0  # degrees: below the horizon the model's sunset sky fades out over this much
 
 
 @dataclass(frozen=True)
@@ -42,16 +59,37 @@ def sun_irradiance(sun: np.ndarray) -> np.ndarray:
     return SUN_IRRADIANCE * sun_transmittance(sun)
 
 
+def perez(cos_theta: np.ndarray, gamma: np.ndarray, cos_gamma: np.ndarray) -> np.ndarray:
+    """F(theta, gamma) (..., 3) for (Y, x, y); below the horizon, the horizon's."""
+    a, b, c, d, e = PEREZ_SLOPE * TURBIDITY + PEREZ_OFFSET
+    cos_theta, gamma, cos_gamma = (np.asarray(q, float)[..., None] for q in (cos_theta, gamma, cos_gamma))
+    return (1.0 + a * np.exp(b / (np.maximum(cos_theta, 0.0) + HORIZON_COSINE))) * (
+        1.0 + c * np.exp(d * gamma) + e * cos_gamma * cos_gamma)
+
+
+def sky_zenith(sun: np.ndarray) -> np.ndarray:
+    """(Y, x, y) at the zenith over F(0, theta_sun), Y in radiance units: what F scales towards a direction.
+    The sun's zenith angle stops at the horizon; past it, Y fades over TWILIGHT degrees."""
+    t = TURBIDITY
+    theta = math.acos(min(max(float(sun[2]), 0.0), 1.0))
+    chi = (4.0 / 9.0 - t / 120.0) * (math.pi - 2.0 * theta)
+    luminance = ((4.0453 * t - 4.9710) * math.tan(chi) - 0.2155 * t + 2.4192) / LUMINANCE_UNIT
+    fade = min(max(1.0 + math.degrees(math.asin(min(max(float(sun[2]), -1.0), 0.0))) / TWILIGHT, 0.0), 1.0)
+    powers, turbidity = np.array([theta**3, theta**2, theta, 1.0]), np.array([t * t, t, 1.0])
+    zenith = np.array([luminance * fade, turbidity @ ZENITH_X @ powers, turbidity @ ZENITH_Y @ powers])
+    return zenith / perez(1.0, theta, math.cos(theta))
+
+
+def xyy_to_rgb(yxy: np.ndarray) -> np.ndarray:
+    luminance, x, y = yxy[..., 0], yxy[..., 1], yxy[..., 2]
+    xyz = np.stack([x / y * luminance, luminance, (1.0 - x - y) / y * luminance], axis=-1)
+    return np.maximum(xyz @ XYZ_TO_RGB.T, 0.0)
+
+
 def sky_radiance(direction: np.ndarray, sun: np.ndarray) -> np.ndarray:
     """Radiance (..., 3) of the sky along unit directions (..., 3); below the horizon, the horizon's."""
-    mu = np.clip(direction @ sun, -1.0, 1.0)[..., None]
-    rayleigh = 3.0 / (16.0 * math.pi) * (1.0 + mu * mu)
-    mie = (1.0 - MIE_G**2) / (4.0 * math.pi * (1.0 + MIE_G**2 - 2.0 * MIE_G * mu) ** 1.5)
-    depth = RAYLEIGH_DEPTH + MIE_DEPTH
-    scattered = (rayleigh * RAYLEIGH_DEPTH + mie * MIE_DEPTH) / depth
-    column = 1.0 - np.exp(-depth * airmass(direction[..., 2])[..., None])
-    # NOTE: sky light scatters high up, so it crosses about half the air the direct sun does.
-    return SUN_IRRADIANCE * np.sqrt(sun_transmittance(sun)) * scattered * column
+    mu = np.clip(direction @ sun, -1.0, 1.0)
+    return xyy_to_rgb(sky_zenith(sun) * perez(direction[..., 2], np.arccos(mu), mu))
 
 
 def map_directions(rows: int, columns: int) -> np.ndarray:

@@ -1,6 +1,13 @@
-// GLSL twin of service/whitecap/render/lighting.py and sky.py: the paper's water lighting
-// I = (1 - W) (F L_sky + (1 - F) L_sea + I_sun) + W L_foam, W the pixel's whitecap coverage, and the sky.
+// GLSL twin of service/whitecap/render/lighting.py, sky.py and atmosphere.py: the paper's water lighting
+// I = (1 - W) (F L_sky + (1 - F) L_sea + I_sun) + W L_foam, W the pixel's whitecap coverage, the sky, and
+// the air between the eye and the sea.
 import { FOAM_CELL, FOAM_LATTICE } from '../optics.js';
+import { HORIZON_COSINE, PEREZ, SUN_SOLID_ANGLE, XYZ_TO_RGB } from '../sky.js';
+
+const glsl = (x) => (Number.isInteger(x) ? x.toFixed(1) : String(x));
+const vec3 = (v) => `vec3(${v.map(glsl).join(', ')})`;
+const COLUMNS = [0, 1, 2].map((j) => XYZ_TO_RGB.map((row) => row[j]));
+const LUMA = [0.2126, 0.7152, 0.0722];
 
 // The integer hash of the foam streaks' and the tiling's lattices (foam_detail.py's lattice_hash).
 export const HASH = `
@@ -17,12 +24,15 @@ export const LIGHTING = `${HASH}
 const float PI = 3.14159265358979;
 const float WATER_R0 = 0.02;
 const float WATER_IOR = 1.333;
-const vec3 RAYLEIGH_DEPTH = vec3(0.0464, 0.108, 0.265);
-const float MIE_DEPTH = 0.012;
-const float MIE_G = 0.76;
-const float SUN_IRRADIANCE = 20.0;
-const float SUN_SOLID_ANGLE = 6.8e-5;
-const float HORIZON_AIRMASS = 0.04;
+const float SUN_SOLID_ANGLE = ${glsl(SUN_SOLID_ANGLE)};
+const vec3 PEREZ_A = ${vec3(PEREZ[0])};  // Perez's A..E for (Y, x, y)
+const vec3 PEREZ_B = ${vec3(PEREZ[1])};
+const vec3 PEREZ_C = ${vec3(PEREZ[2])};
+const vec3 PEREZ_D = ${vec3(PEREZ[3])};
+const vec3 PEREZ_E = ${vec3(PEREZ[4])};
+const mat3 XYZ_TO_RGB = mat3(${COLUMNS.map(vec3).join(', ')});
+const float HORIZON_COSINE = ${glsl(HORIZON_COSINE)};
+const vec3 LUMA = ${vec3(LUMA)};
 
 uniform sampler2D uSky;          // latitude-longitude map, row 0 = zenith, with its mip levels
 uniform vec3 uSun;               // unit vector to the sun
@@ -34,18 +44,35 @@ uniform vec3 uBottomAlbedo;
 uniform float uFoamAlbedo;
 uniform float uExposure;
 uniform float uDepth;            // sea floor, m; < 0: deep water
+uniform vec3 uSkyZenith;         // Preetham's (Y, x, y) at the zenith over F(0, theta_sun)
+uniform vec3 uHaze;              // extinction of the air between the sea and the eye, 1/m
+uniform float uDipSine;          // sin of the horizon's dip below eye level
+uniform float uReach;            // 2 R h + h^2, m^2
+uniform float uEyeRadius;        // R + h, m
 
-float airmass(float z) { return 1.0 / (max(z, 0.0) + HORIZON_AIRMASS); }
+vec3 perez(float cosTheta, float gamma, float cosGamma) {
+  return (1.0 + PEREZ_A * exp(PEREZ_B / (max(cosTheta, 0.0) + HORIZON_COSINE)))
+       * (1.0 + PEREZ_C * exp(PEREZ_D * gamma) + PEREZ_E * cosGamma * cosGamma);
+}
 
 vec3 skyRadiance(vec3 d) {
   float mu = clamp(dot(d, uSun), -1.0, 1.0);
-  float rayleigh = 3.0 / (16.0 * PI) * (1.0 + mu * mu);
-  float mie = (1.0 - MIE_G * MIE_G) / (4.0 * PI * pow(1.0 + MIE_G * MIE_G - 2.0 * MIE_G * mu, 1.5));
-  vec3 depth = RAYLEIGH_DEPTH + MIE_DEPTH;
-  vec3 scattered = (rayleigh * RAYLEIGH_DEPTH + mie * MIE_DEPTH) / depth;
-  vec3 column = 1.0 - exp(-depth * airmass(d.z));
-  vec3 transmittance = exp(-depth * airmass(uSun.z));
-  return SUN_IRRADIANCE * sqrt(transmittance) * scattered * column;
+  vec3 yxy = uSkyZenith * perez(d.z, acos(mu), mu);
+  vec3 xyz = vec3(yxy.y / yxy.z * yxy.x, yxy.x, (1.0 - yxy.y - yxy.z) / yxy.z * yxy.x);
+  return max(XYZ_TO_RGB * xyz, 0.0);
+}
+
+// Aerial perspective: radiance from distance m along the unit ray d from the eye.
+vec3 hazed(vec3 radiance, vec3 d, float distance) {
+  vec3 horizontal = vec3(d.xy / max(length(d.xy), 1e-9), 0.0);
+  vec3 transmittance = exp(-uHaze * distance);
+  return radiance * transmittance + skyRadiance(horizontal) * (1.0 - transmittance);
+}
+
+// Distance to the sea's sphere along a ray going down at sin(down) > uDipSine.
+float seaDistance(float down) {
+  float root = sqrt(max(down * down - uDipSine * uDipSine, 0.0));
+  return uReach / (uEyeRadius * max(down + root, 1e-9));
 }
 
 vec3 sunDisc(vec3 d) {
@@ -203,6 +230,6 @@ float foamCover(float coverage, float detail, float footprint) {
 
 vec3 tonemap(vec3 radiance) {
   vec3 x = uExposure * max(radiance, 0.0);
-  return pow(x / (1.0 + x), vec3(1.0 / 2.2));
+  return pow(clamp(x / (1.0 + dot(x, LUMA)), 0.0, 1.0), vec3(1.0 / 2.2));
 }
 `;

@@ -1,5 +1,6 @@
 // The projected grid's vertex stage (paper steps 4-6 and the waterline clamp) and the water's fragment
 // stage (steps 8-10). MAX_CASCADES matches whitecap's OceanSettings.cascades limit.
+import { EARTH_RADIUS } from '../atmosphere.js';
 import { TILING_CELL, TILING_LATTICE } from '../tiling.js';
 import { HASH, LIGHTING } from './lighting.js';
 
@@ -40,6 +41,9 @@ float footprintLod(float distance, float viewZ, float angle, float texel, float 
   float footprint = distance * angle / pow(max(abs(viewZ), 1e-3), stretch);
   return log2(max(footprint / texel, 1e-6));
 }
+
+// How far the sea's sphere lies below the plane at this horizontal offset from under the eye.
+float curvatureDrop(vec2 base) { return dot(base, base) / (2.0 * ${EARTH_RADIUS.toFixed(1)}); }
 `;
 
 export const OCEAN_VERTEX = `#version 300 es
@@ -82,7 +86,7 @@ void main() {
   }
   float clamped = uEyeZ >= uUnderEye ? min(p.z, uEyeZ - uRSafe) : max(p.z, uEyeZ + uRSafe);
   float near = clamp(1.0 - (length(base.xy) - 2.0 * uRSafe) / (6.0 * uRSafe), 0.0, 1.0);
-  p.z += near * (clamped - p.z);
+  p.z += near * (clamped - p.z) - curvatureDrop(base.xy);
   vBase = base.xy;
   vPosition = p;
   gl_Position = uViewProjection * vec4(p, 1.0);
@@ -147,12 +151,12 @@ void main() {
   // the streaks only where they show: without foam, or past their width, the cover is the coverage
   float cover = foam > 0.0 && footprint < FOAM_CELL.y ? foamCover(foam, foamDetail(vBase, uWindAxes, uLatticeOffset), footprint)
                                                       : clamp(foam, 0.0, 1.0);
-  vec3 radiance = shadeWater(n, sigma2, v, vPosition.z, cover);
-  outColour = vec4(tonemap(radiance), 1.0);
+  vec3 radiance = shadeWater(n, sigma2, v, vPosition.z + curvatureDrop(vBase), cover);
+  outColour = vec4(tonemap(hazed(radiance, -v, distance)), 1.0);
 }
 `;
 
-// Sky above the horizon; below it, the sea past the grid, lit by the BRDF alone.
+// Sky above the dipped horizon; below it, the sea past the grid, lit by the BRDF alone, through the air.
 export const BACKGROUND_VERTEX = `#version 300 es
 precision highp float;
 out vec2 vNdc;
@@ -176,8 +180,8 @@ out vec4 outColour;
 
 void main() {
   vec3 d = normalize(uForward + vNdc.x * uRight + vNdc.y * uUp);
-  vec3 radiance = d.z >= 0.0 ? skyRadiance(d) + sunDisc(d)
-                             : shadeWater(vec3(0.0, 0.0, 1.0), uFlatVariance, -d, 0.0, 0.0);
+  vec3 radiance = d.z >= -uDipSine ? skyRadiance(d) + sunDisc(d)
+                                   : hazed(shadeWater(vec3(0.0, 0.0, 1.0), uFlatVariance, -d, 0.0, 0.0), d, seaDistance(-d.z));
   outColour = vec4(tonemap(radiance), 1.0);
 }
 `;
