@@ -136,7 +136,7 @@ async def _send_until(writer: asyncio.StreamWriter, message: bytes, end: float) 
             writer.write(head)
             writer.write(message)
             await writer.drain()
-    except ConnectionError:  # the reader's window has closed
+    except ConnectionError:  # the reader's window has closed: it has gone
         pass
     writer.close()
 
@@ -156,7 +156,7 @@ async def _serve_messages(listener: socket.socket, procs: list[subprocess.Popen]
     server = await asyncio.start_server(accept, sock=listener)
     await asyncio.wait_for(connected.wait(), CONNECT_S)
     start = start_window(procs)
-    await asyncio.gather(*(_send_until(w, message, start + seconds + 0.5) for w in writers))
+    await asyncio.gather(*(_send_until(w, message, start + seconds + CONNECT_S) for w in writers))
     server.close()
 
 
