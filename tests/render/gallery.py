@@ -13,7 +13,7 @@ from whitecap.render import Camera, Sun, View
 from whitecap.render.numpy_renderer import NumpyRenderer
 from whitecap.render.scene import scene_from_ocean
 
-PICTURES = ("b8_50m_sun_behind", "b5_50m_low_sun", "b5_5km")
+PICTURES = ("b2_3m_sun_behind", "b5_3m_sun_front", "b5_50m_low_sun", "b8_50m_sun_behind", "b5_5km")
 
 
 def main() -> int:
