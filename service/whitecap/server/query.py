@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from typing import Annotated
 
 import numpy as np
+import orjson
 from pydantic import BaseModel, ConfigDict, Field, Strict
 
 from whitecap.ocean import Frame
@@ -45,36 +46,33 @@ class Surface:
         normal = tuple(frame.fields[c]["normal"] for c in cascades)
         return cls(displacement, normal, tuple(frame.patches[c] for c in cascades))
 
-    def sample(self, tiles: tuple[np.ndarray, ...], x: np.ndarray, y: np.ndarray) -> np.ndarray:
-        return sum(_Cell(tile, patch, x, y).value() for tile, patch in zip(tiles, self.patches))  # type: ignore[return-value]
-
     def horizontal(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(dx, dy) at the points, and their slopes along x and along y, all cascades summed: the
+        """(dx, dy, h) at the points, and their slopes along x and along y, all cascades summed: the
         exact derivatives of the bilinear interpolant that the inversion solves."""
-        value, along_x, along_y = np.zeros((len(x), 2)), np.zeros((len(x), 2)), np.zeros((len(x), 2))
-        for tile, patch in zip(self.displacement, self.patches):
-            cell = _Cell(tile, patch, x, y, components=2)
-            value += cell.value()
-            along_x += cell.along_x()
-            along_y += cell.along_y()
-        return value, along_x, along_y
+        cells = _Cells(self.displacement, self.patches, x, y)
+        return cells.value().sum(axis=0), cells.along_x().sum(axis=0), cells.along_y().sum(axis=0)
 
 
-class _Cell:
-    """The four texels around each point of a periodic (N, N, C) tile of side `patch`, in float64, and
-    the bilinear interpolant there (gathered by flat index: quicker than fancy indexing in two axes)."""
+class _Cells:
+    """The four texels around each point in every cascade's periodic (N, N, C) tile of side `patch`,
+    in float64, and the bilinear interpolant there, per cascade: (cascades, points, components).
+    The cascades share N, so all but the gathers (by flat index: quicker than fancy indexing) work
+    on every cascade at once."""
 
-    def __init__(self, tile: np.ndarray, patch: float, x: np.ndarray, y: np.ndarray, components: int = 3) -> None:
-        n = tile.shape[0]
-        self.scale = n / patch
-        u, v = np.mod(x, patch) * self.scale, np.mod(y, patch) * self.scale
+    def __init__(self, tiles: tuple[np.ndarray, ...], patches: tuple[float, ...], x: np.ndarray, y: np.ndarray) -> None:
+        n = tiles[0].shape[0]
+        patch = np.asarray(patches)[:, None]
+        scale = n / patch
+        self.scale = scale[..., None]
+        u, v = np.mod(x, patch) * scale, np.mod(y, patch) * scale
         cu, cv = np.floor(u), np.floor(v)
         i0, j0 = cu.astype(np.intp) % n, cv.astype(np.intp) % n
-        self.fu, self.fv = (u - cu)[:, None], (v - cv)[:, None]
-        i1, j1 = (i0 + 1) % n, (j0 + 1) % n
-        flat = tile.reshape(n * n, -1)  # a view: the live and archive tiles are C-contiguous
-        self.t00, self.t01, self.t10, self.t11 = (flat.take(j * n + i, axis=0)[:, :components].astype(np.float64)
-                                                  for j, i in ((j0, i0), (j0, i1), (j1, i0), (j1, i1)))
+        self.fu, self.fv = (u - cu)[..., None], (v - cv)[..., None]
+        i1, row0, row1 = (i0 + 1) % n, j0 * n, (j0 + 1) % n * n
+        corners = np.stack([row0 + i0, row0 + i1, row1 + i0, row1 + i1], axis=1)  # (cascades, 4, points)
+        texels = np.stack([tile.reshape(n * n, -1).take(at.ravel(), axis=0)  # reshape: a view, tiles are C-contiguous
+                           for tile, at in zip(tiles, corners)]).astype(np.float64)
+        self.t00, self.t01, self.t10, self.t11 = texels.reshape(len(tiles), 4, len(x), -1).transpose(1, 0, 2, 3)
         self.top = self.t00 + (self.t01 - self.t00) * self.fu
         self.bottom = self.t10 + (self.t11 - self.t10) * self.fu
 
@@ -88,43 +86,52 @@ class _Cell:
         return (self.bottom - self.top) * self.scale
 
 
-def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """x0, y0 with x0 + D(x0) = p, and the residual |x0 + D(x0) - p| left, m."""
-    x, y = px.copy(), py.copy()
-    for _ in range(ITERATIONS):
-        d, along_x, along_y = surface.horizontal(x, y)
-        rx, ry = x + d[:, 0] - px, y + d[:, 1] - py
-        if max(np.abs(rx).max(), np.abs(ry).max()) < TOLERANCE:
+def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, ...]:
+    """x0, y0 with x0 + D(x0) = p, D(x0), and the residual |x0 + D(x0) - p| left, m. Each step works on
+    the points not yet within TOLERANCE alone; a point's D is the one its last step read."""
+    x, y, displacement = px.copy(), py.copy(), np.empty((len(px), 3))
+    todo = np.arange(len(px))
+    for step in range(ITERATIONS + 1):
+        tx, ty = x[todo], y[todo]
+        d, along_x, along_y = surface.horizontal(tx, ty)
+        displacement[todo] = d
+        rx, ry = tx + d[:, 0] - px[todo], ty + d[:, 1] - py[todo]
+        open_ = np.maximum(np.abs(rx), np.abs(ry)) >= TOLERANCE
+        if not open_.any() or step == ITERATIONS:
             break
+        todo, rx, ry, along_x, along_y = todo[open_], rx[open_], ry[open_], along_x[open_], along_y[open_]
         a, b, c, e = 1.0 + along_x[:, 0], along_y[:, 0], along_x[:, 1], 1.0 + along_y[:, 1]
         det = a * e - b * c
         newton = det > MIN_DETERMINANT
         safe = np.where(newton, det, 1.0)
-        x = x - np.where(newton, (e * rx - b * ry) / safe, rx)
-        y = y - np.where(newton, (a * ry - c * rx) / safe, ry)
-    d = surface.sample(surface.displacement, x, y)
-    return x, y, np.hypot(x + d[:, 0] - px, y + d[:, 1] - py)
+        x[todo] -= np.where(newton, (e * rx - b * ry) / safe, rx)
+        y[todo] -= np.where(newton, (a * ry - c * rx) / safe, ry)
+    return x, y, displacement, np.hypot(x + displacement[:, 0] - px, y + displacement[:, 1] - py)
 
 
 def answer(frame: Frame, points: list[tuple[float, float]]) -> dict:
-    """The JSON body of a query: per point height, displacement, normal, source x0 and residual."""
+    """A query's answer: per point height, displacement, normal, source x0 and residual (float64 arrays)."""
     p = np.asarray(points, np.float64)
     surface = Surface.of(frame)
-    x0, y0, residual = invert(surface, p[:, 0], p[:, 1])
-    displacement = surface.sample(surface.displacement, x0, y0)
-    normal = _summed_normal(surface, x0, y0)
+    x0, y0, displacement, residual = invert(surface, p[:, 0], p[:, 1])
     return {
         "t": frame.t, "frame": frame.index, "sea_version": frame.sea_version, "count": len(p),
-        "height": displacement[:, 2].tolist(), "displacement": displacement.tolist(), "normal": normal.tolist(),
-        "source": np.stack([x0, y0], axis=-1).tolist(), "residual": residual.tolist(),
+        "height": np.ascontiguousarray(displacement[:, 2]), "displacement": displacement,
+        "normal": _summed_normal(surface, x0, y0), "source": np.stack([x0, y0], axis=-1), "residual": residual,
     }
+
+
+def encode(found: dict) -> bytes:
+    """The JSON body of an answer; its arrays written by orjson straight from NumPy (tolist and the
+    json module took most of a query's time)."""
+    if not all(np.isfinite(v).all() for v in found.values() if isinstance(v, np.ndarray)):
+        raise ValueError("a point query computed a value that is not finite")
+    return orjson.dumps(found, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def _summed_normal(surface: Surface, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Slopes add across cascades: n = (-sum sx, -sum sy, 1) normalised, s = -(nx, ny) / nz of each."""
-    slope = np.zeros((len(x), 2))
-    for tile, patch in zip(surface.normal, surface.patches):
-        n = _Cell(tile, patch, x, y).value()
-        slope -= n[:, :2] / n[:, 2:3]
+    n = _Cells(surface.normal, surface.patches, x, y).value()
+    slope = -(n[..., :2] / n[..., 2:3]).sum(axis=0)
     normal = np.concatenate([-slope, np.ones((len(x), 1))], axis=-1)
     return normal / np.linalg.norm(normal, axis=-1, keepdims=True)

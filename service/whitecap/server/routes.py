@@ -1,7 +1,6 @@
 """The HTTP contract: /v1/health, /v1/info, /v1/sea, /v1/clock, /v1/stats, /v1/tiles/{channel}, /v1/query."""
 
 import asyncio
-import json
 from typing import Annotated, Any
 
 import numpy as np
@@ -167,5 +166,5 @@ async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
                                            f"(--max-points), got {len(body.points)}")
     demand = {c: query.OUTPUTS for c in range(service.sim.cascade_count)}
     frame = await service.frame(body.t, demand)
-    content = await asyncio.to_thread(lambda: json.dumps(query.answer(frame, body.points), allow_nan=False))
+    content = await asyncio.to_thread(lambda: query.encode(query.answer(frame, body.points)))
     return Response(content, media_type="application/json")
