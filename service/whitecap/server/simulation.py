@@ -17,7 +17,7 @@ import numpy as np
 
 import whitecap
 from whitecap.config import OceanConfig
-from whitecap.ocean import Frame, Ocean
+from whitecap.ocean import Frame, Ocean, shared_plan
 from whitecap.sea import SeaState
 
 Demand = Mapping[int, frozenset[str]]  # cascade index -> outputs wanted of it
@@ -132,8 +132,11 @@ class Simulation:
         await live.call(self._swap_live, new_live, version)
 
     async def _build_both(self, config: OceanConfig) -> tuple[Ocean, Ocean]:
-        """A new ocean on each lane, or none at all when the engine refuses the sea on either."""
+        """A new ocean on each lane, or none at all when the engine refuses the sea on either. Their
+        one plan is built first, on the archive lane, while the live lane still ticks: two builds at
+        once would each build it."""
         lanes = self._lanes()
+        await lanes[1].call(shared_plan, config.sea, config.ocean)
         built = await asyncio.gather(*(lane.call(self._build, config) for lane in lanes), return_exceptions=True)
         failed = next((b for b in built if isinstance(b, BaseException)), None)
         if failed is not None:
