@@ -60,11 +60,16 @@ inline cvec packed_at(float16 weights, real kx, real ky, cvec h) {
     return packed_spectrum(weights, multiplier_basis_at(kx, ky), h);
 }
 
-/* Per cascade: the wave-number step 2 pi / patch, the grid spacing, and patch_0 / patch_c (cascade 0's
-   grid in this cascade's texels, for the summed foam strain). */
+/* Per cascade: the wave-number step 2 pi / patch, the grid spacing, patch_0 / patch_c (cascade 0's grid in
+   this cascade's texels, for the summed foam strain), and the reach: the largest |wave index| along either
+   axis of a wave vector with energy (beyond it h0 is zero, and so are whole lines of the transforms). */
 typedef struct {
     float dk, spacing;
     double ratio;
+    int reach;
 } cascade_grid;
+
+/* |m| of the wave index m = index or index - N. */
+inline int wave_index_size(int index) { return index < WC_N / 2 ? index : WC_N - index; }
 
 #endif

@@ -21,6 +21,7 @@ void inverse_fft_rows_evolved(__global const float* h0, __global const double* o
     __local cvec line[WC_N];
     cvec height[WC_N / WC_WG];
     int lid = get_local_id(0), iy = get_group_id(1), c = get_global_id(2);
+    if (wave_index_size(iy) > grids[first + c].reach) return; /* the column pass takes this row as zero */
     float dk = grids[first + c].dk, ky = wave_number(iy, dk);
     size_t row = (size_t)(first + c) * WC_N * WC_N + (size_t)iy * WC_N;
     for (int q = 0; q < WC_N / WC_WG; ++q) height[q] = evolved_height_at(h0, omega, row + lid + q * WC_WG, t);
@@ -43,14 +44,16 @@ void inverse_fft_rows_evolved(__global const float* h0, __global const double* o
    of the batch is contiguous; plane p's real part to field 2p, its imaginary part to 2p + 1. Global size
    (N, WC_WG, P count). */
 __kernel __attribute__((reqd_work_group_size(WC_COLUMNS, WC_WG, 1)))
-void inverse_fft_columns(__global const cfloat* spectrum, __global const cfloat* twiddle, __global float* fields) {
+void inverse_fft_columns(__global const cfloat* spectrum, __constant cascade_grid* grids, const int first,
+                         const int planes_count, __global const cfloat* twiddle, __global float* fields) {
     __local cvec lines[WC_COLUMNS][WC_N];
     int c = get_local_id(0), lid = get_local_id(1), ix = get_global_id(0), p = get_global_id(2);
+    int reach = grids[first + p / planes_count].reach;
     __local cvec* line = lines[c];
     size_t plane = (size_t)WC_N * WC_N;
     __global const cfloat* column = spectrum + (size_t)p * plane + ix;
     for (int iy = lid; iy < WC_N; iy += WC_WG) {
-        cfloat v = column[iy * WC_N];
+        cfloat v = wave_index_size(iy) > reach ? (cfloat)(0.0f) : column[iy * WC_N];
         line[bit_reversed(iy)] = cvec_of(v.x, v.y);
     }
     barrier(CLK_LOCAL_MEM_FENCE);

@@ -70,7 +70,8 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     __local cvec lines[WC_PLANES][WC_N];
     int x0 = get_global_id(0) * WC_LANES, c = get_global_id(1);
     int wanted = x0 <= WC_N / 2 ? (1 << planes_count) - 1 : ((1 << planes_count) - 1) & ~hermitian;
-    if (!wanted) return;
+    int reach = grids[first + c].reach;
+    if (!wanted || (x0 > reach && x0 + WC_LANES - 1 < WC_N - reach)) return; /* pass 2 takes them as zero */
     size_t cascade = (size_t)(first + c) * WC_N * WC_N, group = cascade / WC_LANES + (size_t)x0 * WC_N / WC_LANES;
     float dk = grids[first + c].dk, lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
@@ -90,20 +91,29 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     }
 }
 
+/* Column kx of the column pass's lane-group block: zero where the whole lane group of columns lies beyond the
+   reach (the column pass skipped it). */
+inline cvec column_at(__global const cfloat* block, int kx, int reach) {
+    int g = kx & ~(WC_LANES - 1); /* every |m| of the group's columns above reach: reach < g, g + L - 1 < N - reach */
+    return g > reach && g + WC_LANES - 1 < WC_N - reach ? cvec_of(0.0f, 0.0f) : load_lanes(block + kx * WC_LANES);
+}
+
 /* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx. */
-inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
-    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = load_lanes(block + kx * WC_LANES);
+inline void transformed_rows(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle,
+                             int reach) {
+    for (int kx = 0; kx < WC_N; ++kx) line[bit_reversed(kx)] = column_at(block, kx, reach);
     inverse_fft(line, twiddle, 0, 1);
 }
 
 /* Rows y0 ... y0 + 2L - 1 of a Hermitian plane (two lane-group blocks, a then b), two rows per lane:
    each row's transform is real, so Z = G_a + i G_b transforms to (row a) + i (row b), one line for
    two. Its columns kx > N / 2 are conj(G(N - kx)). */
-inline void transformed_row_pairs(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle) {
+inline void transformed_row_pairs(__local cvec* line, __global const cfloat* block, __global const cfloat* twiddle,
+                                  int reach) {
     __global const cfloat* next = block + WC_N * WC_LANES;
     for (int kx = 0; kx < WC_N; ++kx) {
-        int mirrored = kx > WC_N / 2, from = (mirrored ? WC_N - kx : kx) * WC_LANES;
-        cvec a = load_lanes(block + from), b = load_lanes(next + from);
+        int mirrored = kx > WC_N / 2, from = mirrored ? WC_N - kx : kx;
+        cvec a = column_at(block, from, reach), b = column_at(next, from, reach);
         real sign = mirrored ? -1.0f : 1.0f;
         line[bit_reversed(kx)] = cvec_of(a.re - sign * b.im, sign * a.im + b.re);
     }
@@ -114,20 +124,21 @@ inline void transformed_row_pairs(__local cvec* line, __global const cfloat* blo
    real part to field 2p, its imaginary part to 2p + 1. A Hermitian plane takes two blocks of rows per
    work-item, so half of its work-items have none. */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
-void inverse_fft_rows_lanes(__global const cfloat* spectrum, const int hermitian, __global const cfloat* twiddle,
-                            __global float* fields) {
+void inverse_fft_rows_lanes(__global const cfloat* spectrum, __constant cascade_grid* grids, const int first,
+                            const int hermitian, __global const cfloat* twiddle, __global float* fields) {
     __local cvec line[WC_N];
     int g = get_global_id(0), p = get_global_id(1), planes = get_global_size(1), c = get_global_id(2);
     size_t plane = (size_t)WC_N * WC_N, field = (size_t)(c * planes + p) * 2 * plane;
+    int reach = grids[first + c].reach;
     spectrum += (size_t)(c * planes + p) * plane;
     if ((hermitian >> p) & 1) {
         int y0 = 2 * g * WC_LANES;
         if (y0 >= WC_N) return;
-        transformed_row_pairs(line, spectrum + (size_t)y0 * WC_N, twiddle);
+        transformed_row_pairs(line, spectrum + (size_t)y0 * WC_N, twiddle, reach);
         store_rows(line, fields, field + (size_t)y0 * WC_N, field + (size_t)(y0 + WC_LANES) * WC_N, 0);
     } else {
         int y0 = g * WC_LANES;
-        transformed_rows(line, spectrum + (size_t)y0 * WC_N, twiddle);
+        transformed_rows(line, spectrum + (size_t)y0 * WC_N, twiddle, reach);
         store_rows(line, fields, field + (size_t)y0 * WC_N, field + plane + (size_t)y0 * WC_N, 0);
     }
 }
@@ -135,11 +146,12 @@ void inverse_fft_rows_lanes(__global const cfloat* spectrum, const int hermitian
 /* A height-only frame's last pass: plane 0 holds h alone (Hermitian), transformed exactly as in
    inverse_fft_rows_lanes and written straight to the (count, N, N) height output. Global size (N / 2L, count). */
 __kernel __attribute__((reqd_work_group_size(1, 1, 1)))
-void inverse_fft_rows_to_height_lanes(__global const cfloat* spectrum, __global const cfloat* twiddle,
-                                      __global float* height, const int as_half) {
+void inverse_fft_rows_to_height_lanes(__global const cfloat* spectrum, __constant cascade_grid* grids,
+                                      const int first, __global const cfloat* twiddle, __global float* height,
+                                      const int as_half) {
     __local cvec line[WC_N];
     int y0 = 2 * get_global_id(0) * WC_LANES, c = get_global_id(1);
     size_t plane = (size_t)c * WC_N * WC_N;
-    transformed_row_pairs(line, spectrum + plane + (size_t)y0 * WC_N, twiddle);
+    transformed_row_pairs(line, spectrum + plane + (size_t)y0 * WC_N, twiddle, grids[first + c].reach);
     store_rows(line, height, plane + (size_t)y0 * WC_N, plane + (size_t)(y0 + WC_LANES) * WC_N, as_half);
 }

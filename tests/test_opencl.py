@@ -151,6 +151,15 @@ def test_cascades_in_batches_are_the_same_bits_as_in_one_launch(device, monkeypa
                 assert np.array_equal(a.cascade(c)[name], b.cascade(c)[name]), (c, name)
 
 
+def test_coarse_cascades_skip_the_lines_beyond_their_band(device):
+    ref, cl = pair(device, SEAS["jonswap"], cascades=3, size=128)
+    reach = opencl.cascade_grids(cl.plan)["reach"]
+    assert max(reach[:2]) < 128 // 4  # most lines of the coarse cascades' transforms are zero
+    for c in range(3):
+        outputs = ("height", "displacement", "normal", "jacobian")
+        assert_close(ref.frame(2.0, outputs, (c,)), cl.frame(2.0, outputs, (c,)))
+
+
 def test_a_returned_frame_is_not_overwritten_by_the_next(device):
     _, cl = pair(device, SEAS["jonswap"])
     first = cl.frame(1.0, OUTPUTS)

@@ -20,8 +20,9 @@ from whitecap.strategies import (FFTStrategy, Geometry, KernelArgs, Spectrum, Tr
                                  packed_h0)
 
 BATCH_BYTES = 512 << 20  # the most the intermediate buffers of one launch's cascades take
-# per cascade, kernels/evolve.h's cascade_grid
-CASCADE_GRID = np.dtype([("dk", np.float32), ("spacing", np.float32), ("ratio", np.float64)])
+# per cascade, kernels/evolve.h's cascade_grid (C's padding)
+CASCADE_GRID = np.dtype([("dk", np.float32), ("spacing", np.float32), ("ratio", np.float64), ("reach", np.int32)],
+                        align=True)
 
 
 @dataclass(frozen=True)
@@ -93,7 +94,18 @@ def cascade_grids(plan: OceanPlan) -> np.ndarray:
     for grid, cascade in zip(grids, plan.cascades):
         grid["dk"], grid["spacing"] = np.float32(2.0 * math.pi / cascade.patch), np.float32(cascade.spacing)
         grid["ratio"] = plan.cascades[0].patch / cascade.patch
+        grid["reach"] = spectral_reach(cascade.h0, cascade.h0_minus_conj)
     return grids
+
+
+def spectral_reach(h0: np.ndarray, h0_minus_conj: np.ndarray) -> int:
+    """The largest |wave index| along either axis of a wave vector where h0 or conj(h0(-k)) is not zero (-1
+    where none is): a coarse cascade's band ends far inside its grid, so most lines of its transforms are zero."""
+    n = h0.shape[0]
+    live = (h0 != 0) | (h0_minus_conj != 0)
+    size = np.minimum(np.arange(n), n - np.arange(n))  # |m| of the index
+    rows, columns = live.any(axis=1), live.any(axis=0)
+    return int(max(size[rows].max(initial=-1), size[columns].max(initial=-1)))
 
 
 def uploaded_spectrum(runtime: Runtime, strategy: FFTStrategy, plan: OceanPlan) -> Spectrum:

@@ -87,6 +87,8 @@ class LanesColumnsArgs(EvolveArgs):
 @dataclass(frozen=True)
 class LanesRowsArgs(KernelArgs):
     spectrum: cl.Buffer
+    grids: cl.Buffer
+    first: np.int32
     hermitian: np.int32
     twiddle: cl.Buffer
     fields: cl.Buffer
@@ -95,6 +97,8 @@ class LanesRowsArgs(KernelArgs):
 @dataclass(frozen=True)
 class LanesHeightArgs(KernelArgs):
     spectrum: cl.Buffer
+    grids: cl.Buffer
+    first: np.int32
     twiddle: cl.Buffer
     height: cl.Buffer
     as_half: np.int32
@@ -103,6 +107,9 @@ class LanesHeightArgs(KernelArgs):
 @dataclass(frozen=True)
 class GroupsColumnsArgs(KernelArgs):
     spectrum: cl.Buffer
+    grids: cl.Buffer
+    first: np.int32
+    planes_count: np.int32
     twiddle: cl.Buffer
     fields: cl.Buffer
 
@@ -244,10 +251,11 @@ class BoundLanes(BoundStrategy):
                                         self.twiddle_g, job.partial_g, job.hermitian))
         if job.height is not None:
             second = launch(queue, k["inverse_fft_rows_to_height_lanes"], Geometry((groups // 2, job.count), (1, 1)),
-                            LanesHeightArgs(job.partial_g, self.twiddle_g, job.height, job.half))
+                            LanesHeightArgs(job.partial_g, s.grids, job.first, self.twiddle_g, job.height, job.half))
             return [("fft pass 1 + evolve", first), ("fft pass 2 + height", second)]
         second = launch(queue, k["inverse_fft_rows_lanes"], Geometry((groups, job.planes, job.count), (1, 1, 1)),
-                        LanesRowsArgs(job.partial_g, job.hermitian, self.twiddle_g, job.fields_g))
+                        LanesRowsArgs(job.partial_g, s.grids, job.first, job.hermitian, self.twiddle_g,
+                                      job.fields_g))
         return [("fft pass 1 + evolve", first), ("fft pass 2", second)]
 
 
@@ -290,7 +298,7 @@ class BoundGroups(BoundStrategy):
                                       self.twiddle_g, job.partial_g))
         second = launch(queue, k["inverse_fft_columns"],
                         Geometry((n, wg, job.planes * job.count), (strategy.column_batch, wg, 1)),
-                        GroupsColumnsArgs(job.partial_g, self.twiddle_g, job.fields_g))
+                        GroupsColumnsArgs(job.partial_g, s.grids, job.first, job.planes, self.twiddle_g, job.fields_g))
         return [("fft pass 1 + evolve", first), ("fft pass 2", second)]
 
 
