@@ -49,7 +49,7 @@ def test_channels_dtypes_header_and_values_match_ocean_frame(tmp_path, device, p
                 assert got.dtype == dtype and got.shape == (32, 32)
                 assert np.array_equal(got, value.astype(dtype)), name
             h = part.header
-            assert h["compression"] == OpenEXR.ZIP_COMPRESSION
+            assert h["compression"] == OpenEXR.RLE_COMPRESSION  # the default
             assert h["whitecap.frame"] == i + 1 and h["whitecap.cascade"] == c
             assert h["whitecap.time"] == pytest.approx(t, rel=1e-7)
             assert h["whitecap.fps"] == FPS and h["framesPerSecond"] == Fraction(4)
@@ -121,7 +121,7 @@ def test_blender_layout_names_channels_and_conventions(tmp_path, device):
     for (part,) in files.values():
         assert sorted(part.channels) == ["A", "B", "G", "R"]
         assert all(ch.dtype == np.float16 for ch in part.channels.values())
-        assert part.header["compression"] == OpenEXR.ZIP_COMPRESSION
+        assert part.header["compression"] == OpenEXR.RLE_COMPRESSION
         assert np.all(part.channels["A"] == 1.0)
     half = np.float16
     d, n, f = (files[k][0].channels for k in ("disp", "normal", "foam"))

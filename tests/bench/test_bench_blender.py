@@ -22,7 +22,8 @@ def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not()
 
 
 def _rows(blender_fps: float | None, blender_cpu: float | None) -> tuple[Throughput, ...]:
-    return (Throughput("bake 512², all outputs, half EXR (zip)", "0:0", 40.0, "", cpu_ms=45.0),
+    return (Throughput("bake 512², all outputs, half EXR (rle)", "0:0", 40.0, "", cpu_ms=45.0),
+            Throughput("bake 512², all outputs, half EXR (zip)", "0:0", 40.0, "", cpu_ms=90.0),
             Throughput("EXR encode only, 512², all outputs, half (zip)", "0:0", 42.0, "", cpu_ms=47.0),
             Throughput("bake 512², all outputs, half EXR (none)", "0:0", 70.0, ""),
             Throughput("disk write + fsync only, 512² frame's bytes", "0:0", 100.0, ""),

@@ -26,6 +26,6 @@ def test_every_codec_is_measured_and_the_lossy_ones_are_found_by_their_bits():
     assert all(by_name[name].lossless for name in ("none", "rle", "zips", "zip", "piz", "pxr24"))
     assert not by_name["b44"].lossless and not by_name["dwaa"].lossless
     assert by_name["zip"].bytes < by_name["none"].bytes and all(c.encode_cpu_ms > 0 for c in codecs)
-    table = codec_table(codecs, "zip")
-    assert [row[0] for row in table.rows].count("zip (default)") == 1
+    table = codec_table(codecs, "rle")
+    assert [row[0] for row in table.rows].count("rle (default)") == 1
     assert dict((row[0], row[-1]) for row in table.rows)["b44"] == "no"

@@ -22,6 +22,9 @@ Compression = Literal["none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a
                       "htj2k256", "htj2k32", "zstd"]  # the last three: OpenEXR 3.4 and later (bake.exr.COMPRESSION)
 Backend = Literal["opencl", "reference"]
 BLENDER_OUTPUTS = ("displacement", "normal", "foam")
+# lossless, read by every OpenEXR, and the most bytes saved per CPU second of the codecs that are
+# (whitecap bench's codec table): ocean fields are noise to zip, which saves 14 % more for 4x the CPU
+DEFAULT_COMPRESSION = "rle"
 MAX_FRAMES = 999_999  # frame_NNNNNN.exr names then sort in frame order
 
 
@@ -34,7 +37,7 @@ class BakeOptions(BaseModel):
     layout: Layout = "whitecap"
     outputs: tuple[str, ...] = OUTPUTS
     precision: Precision = "float"
-    compression: Compression = "zip"
+    compression: Compression = DEFAULT_COMPRESSION
     backend: Backend = "opencl"
     height_channel: bool = Field(False, description="whitecap layout: write height as a channel of its own "
                                                     "also where displacement.Z holds the same values")

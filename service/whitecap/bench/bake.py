@@ -11,6 +11,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from whitecap.bake.options import DEFAULT_COMPRESSION
 from whitecap.bench.blender import TARGET_SIZE
 from whitecap.bench.references import settings_at
 from whitecap.bench.run import installed, one_line
@@ -21,8 +22,8 @@ from whitecap.bench.throughput import Throughput
 from whitecap.config import OceanConfig
 
 BAKE_SIZE = 512
-TARGET_COMPRESSION = "zip"  # the default, and Blender's
-BAKE_COMPRESSIONS = (TARGET_COMPRESSION, "rle", "none")
+BOUND_COMPRESSION = "zip"  # the codec whose bound the bake is held to: the costliest per byte of the lossless ones
+BAKE_COMPRESSIONS = (DEFAULT_COMPRESSION, BOUND_COMPRESSION, "none")
 FRAMES = {True: 6, False: 20}  # by quick: the shorter of the two bakes; the longer has three times as many
 CODEC_BOUND, DISK_BOUND = 0.9, 0.8  # the bake's share of its bound, at least
 BLENDER_FPS_RATIO, BLENDER_CPU_RATIO = 4.0, 0.3  # frames/s at least this times Blender's, CPU per frame at most
@@ -114,7 +115,7 @@ def bake_rows(config: OceanConfig, device: str, quick: bool) -> list[Throughput]
     from whitecap.bench.codecs import codec_bound
 
     rows = [cli_bake(config, device, c, FRAMES[quick]) for c in (BAKE_COMPRESSIONS[:1] if quick else BAKE_COMPRESSIONS)]
-    rows.append(codec_bound(config, device, TARGET_COMPRESSION))
+    rows.append(codec_bound(config, device, BOUND_COMPRESSION))
     uncompressed = _find(rows, bake_what("none"))
     if not quick:
         rows.append(disk_bound(uncompressed.bytes_per_frame if uncompressed else None, device))
@@ -140,19 +141,19 @@ def _cpu_share(name: str, bake: Throughput | None, blender: Throughput | None, l
 
 
 def bake_targets(rows: tuple[Throughput, ...], device: str) -> list[Target]:
-    """The bake against its bounds and against Blender's bake at its nearest grid, all from this run."""
+    """The zip and uncompressed bakes against their bounds, and the default bake against Blender's bake
+    at its nearest grid, all from this run."""
     from whitecap.bench.codecs import codec_what
 
     own = [r for r in rows if r.device == device]
-    zip_bake, blender = _find(own, bake_what(TARGET_COMPRESSION)), _find(rows, f"Blender bake {TARGET_SIZE}²")
+    default, blender = _find(own, bake_what(DEFAULT_COMPRESSION)), _find(rows, f"Blender bake {TARGET_SIZE}²")
     return [
-        _share(f"bake {BAKE_SIZE}² zip vs codec bound", zip_bake,
-               _find(own, codec_what(TARGET_COMPRESSION)), CODEC_BOUND),
+        _share(f"bake {BAKE_SIZE}² zip vs codec bound", _find(own, bake_what(BOUND_COMPRESSION)),
+               _find(own, codec_what(BOUND_COMPRESSION)), CODEC_BOUND),
         _share(f"bake {BAKE_SIZE}² none vs disk bound", _find(own, bake_what("none")),
                _find(own, "disk write + fsync only"), DISK_BOUND),
-        _share(f"bake vs Blender {TARGET_SIZE}², frames/s", zip_bake, blender, BLENDER_FPS_RATIO),
-        _cpu_share(f"bake vs Blender {TARGET_SIZE}², CPU/frame", zip_bake, blender,
-                   BLENDER_CPU_RATIO),
+        _share(f"bake vs Blender {TARGET_SIZE}², frames/s", default, blender, BLENDER_FPS_RATIO),
+        _cpu_share(f"bake vs Blender {TARGET_SIZE}², CPU/frame", default, blender, BLENDER_CPU_RATIO),
     ]
 
 

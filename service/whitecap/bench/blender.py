@@ -23,6 +23,7 @@ FRAMES = {True: 12, False: 40}  # by quick
 TIMEOUT_S = 600
 BLENDER_PYTHON = "WHITECAP_BLENDER_PYTHON"  # a Python whose `import bpy` works, where this one's does not
 INSTALL = f"pip install 'whitecap[blender]', or set {BLENDER_PYTHON} to a Python with bpy"
+COMPRESSION = "zip"  # Blender's own cache codec
 
 # Runs in the child: argv = folder, resolution, frames, stall seconds. Prints one JSON line, then
 # leaves at once (Blender's own shutdown is slow and has nothing to save). Blender writes a frame's

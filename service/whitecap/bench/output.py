@@ -8,7 +8,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from whitecap.bench.bake import TARGET_COMPRESSION
+from whitecap.bake.options import DEFAULT_COMPRESSION
+from whitecap.bench.bake import BAKE_COMPRESSIONS
 from whitecap.bench.bake_profile import BakeProfile, bake_profile_table, profile_bake
 from whitecap.bench.codecs import Codec, codec_table, measure_codecs
 from whitecap.bench.foam import FoamRun, foam_table, measure_foam, plot_foam
@@ -50,7 +51,7 @@ class Extras:
             device = plan.grid.devices[0]
             progress(f"EXR codecs and the bake's stages on {device}")
             codecs = measure_codecs(plan.config, device, plan.quick)
-            stages = tuple(profile_bake(plan.config, device, c, plan.quick) for c in (TARGET_COMPRESSION, "none"))
+            stages = tuple(profile_bake(plan.config, device, c, plan.quick) for c in BAKE_COMPRESSIONS)
         return cls(tuple(missing), tuple(profiles), tuple(rows), coverage,
                    codecs if isinstance(codecs, str) else tuple(codecs), stages)
 
@@ -72,7 +73,7 @@ def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = F
         found.append(bake_profile_table(list(extras.bake_profiles)))
     if extras.codecs and not terminal:
         found.append(codec_table(list(extras.codecs) if not isinstance(extras.codecs, str) else extras.codecs,
-                                 TARGET_COMPRESSION))
+                                 DEFAULT_COMPRESSION))
     if extras.foam:
         found.append(foam_table(extras.foam))
     return found

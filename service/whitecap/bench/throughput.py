@@ -34,7 +34,8 @@ def _missing(module: str) -> str | None:
 
 
 def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Throughput]:
-    from whitecap.bench.bake import TARGET_COMPRESSION, bake_rows
+    from whitecap.bench.bake import bake_rows
+    from whitecap.bench.blender import COMPRESSION
 
     rows = []
     for device in plan.grid.devices:
@@ -42,7 +43,7 @@ def measure_throughput(plan: Plan, progress: Callable[[str], None]) -> list[Thro
         rows += bake_rows(plan.config, device, plan.quick)
         rows += _displays(plan, device, progress)
     progress("Blender's Ocean bake")
-    rows += [Throughput(f"Blender bake {b.size}², disp + normal + foam, half EXR ({TARGET_COMPRESSION})", "cpu", b.fps,
+    rows += [Throughput(f"Blender bake {b.size}², disp + normal + foam, half EXR ({COMPRESSION})", "cpu", b.fps,
                         b.detail, cpu_ms=b.cpu_ms)
              for b in blender_bakes(plan.quick)]
     return rows

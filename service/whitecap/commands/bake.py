@@ -6,7 +6,7 @@ from pathlib import Path
 
 from whitecap.bake import BakeError, BakeOptions, bake
 from whitecap.bake.exr import COMPRESSION
-from whitecap.bake.options import BLENDER_OUTPUTS
+from whitecap.bake.options import BLENDER_OUTPUTS, DEFAULT_COMPRESSION
 from whitecap.commands import flags_checked
 from whitecap.config import add_config_options, config_from_args
 from whitecap.errors import WhitecapError
@@ -27,7 +27,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
                        help="whitecap: one multichannel EXR per frame; blender: Blender's Ocean-modifier cache")
     files.add_argument("--half", action=argparse.BooleanOptionalAction, default=None,
                        help="16-bit half floats (default: float32; the blender layout defaults to half)")
-    files.add_argument("--compression", choices=tuple(COMPRESSION), default="zip", help="EXR compression (default zip)")
+    files.add_argument("--compression", choices=tuple(COMPRESSION), default=DEFAULT_COMPRESSION,
+                       help=f"EXR compression (default {DEFAULT_COMPRESSION})")
     files.add_argument("--height-channel", action="store_true",
                        help="whitecap layout: a height channel beside displacement.Z, which holds the same values "
                             "(default: height only where displacement is not baked)")
