@@ -26,9 +26,9 @@ VIEWER_SIZE = {"width": 320, "height": 180}  # software GL draws a quarter of a 
 SIZE, CASCADES, T = 128, 3, 20.0
 DT = 1.0 / 30.0  # between the frames whose flicker is measured
 FLICKER_SHOTS = [f"b{b}_3m_sun_behind" for b in BEAUFORT]
-VIEWER_SHOTS = {b: [name for name, shot in SHOTS.items() if shot.beaufort == b
-                    and (b == 8 or name.endswith(("3m_sun_behind", "3m_sun_front", "50m_low_sun", "5km")))]
-                for b in BEAUFORT}
+# every gale view; in the lighter seas, those whose metrics apply to them (horizon, flicker, glitter, tiling)
+VIEWER_SHOTS = {8: [name for name, shot in SHOTS.items() if shot.beaufort == 8],
+                5: ["b5_3m_sun_behind", "b5_3m_sun_front", "b5_5km"], 2: ["b2_3m_sun_behind", "b2_3m_sun_front"]}
 
 
 def sea(beaufort: int) -> SeaState:

@@ -14,7 +14,7 @@ import pytest
 from PIL import Image
 
 SCREENS = Path("/tmp/whitecap-screens")
-SIZE = {"width": 320, "height": 180}  # software GL: small pictures keep the tier quick
+SIZE = {"width": 480, "height": 270}  # smaller, the haze of the 10 km view leaves too little motion to measure
 WAIT_MS = 90_000
 VIEWS = {  # name: (x, y, z, yaw, pitch)
     "altitude_2m": (0.0, 0.0, 2.0, 0.0, -4.0),
@@ -39,10 +39,9 @@ class Viewer:
         x, y, z, yaw, pitch = view
         self.page.evaluate(f"window.whitecap.setTime({t})")
         self.page.evaluate(f"window.whitecap.setCamera({{position: [{x}, {y}, {z}], yaw: {yaw}, pitch: {pitch}}})")
-        self.wait(f"window.whitecap.state.tilesT === {t} && window.whitecap.state.framesDrawn >= 1")
-        # framesDrawn restarts at setCamera; the next frame is drawn whole with these tiles and this camera
-        drawn = self.state()["framesDrawn"]
-        self.wait(f"window.whitecap.state.framesDrawn >= {drawn + 1}")
+        # framesDrawn restarts at setCamera; a frame that drew every cascade it wants at t, with this camera
+        self.wait(f"window.whitecap.state.tilesT === {t} && window.whitecap.state.framesDrawn >= 1"
+                  " && window.whitecap.state.shown.length === window.whitecap.state.wanted.length")
         return np.asarray(Image.open(io.BytesIO(self.page.locator("#view").screenshot(timeout=WAIT_MS))).convert("RGB"))
 
 

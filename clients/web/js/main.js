@@ -33,7 +33,7 @@ class App {
     this.shown = [];
     this.pending = null;
     if (params.get('ui') === '0') [this.overlay.element.hidden, this.form.hidden] = [true, true];
-    this.state = { ready: false, framesDrawn: 0, tilesT: null, frame: null, fps: 0, shown: [], drawn: false, error: null,
+    this.state = { ready: false, framesDrawn: 0, tilesT: null, frame: null, fps: 0, shown: [], wanted: [], drawn: false, error: null,
       seaVersion: null, messages: 0 };
   }
 
@@ -149,7 +149,7 @@ class App {
     this.overlay.show({ frame: this.water.frame, t: this.water.t, hs: this.water.hs, camera: this.camera, shown: figures.shown,
       total: this.water.cascades.length, mode: this.controls.mode, source: this.fixedT === null ? 'live' : 'fixed t' });
     Object.assign(this.state, { framesDrawn: this.state.framesDrawn + 1, tilesT: this.water.t, frame: this.water.frame,
-      fps: this.overlay.fps, shown: figures.shown, drawn });
+      fps: this.overlay.fps, shown: figures.shown, wanted: this.shown, drawn });
   }
 
   async applySea(fields, token) {
