@@ -20,7 +20,7 @@ def reference():
 
 def errors_of(peer: Peer, reference: Ocean):
     frame = peer.build(reference.plan.cascades[0], reference.settings.chop)(T)
-    assert frame.outputs == PLAIN_OUTPUTS
+    assert frame.demand == {0: PLAIN_OUTPUTS}
     return same_grid_errors(reference.frame(T, tuple(PLAIN_OUTPUTS)), frame)
 
 

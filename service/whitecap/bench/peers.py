@@ -125,7 +125,7 @@ class PlainFrame:
         np.multiply(self.multipliers, spectrum, out=self.transform.input)
         h, dx, dy = self.transform().real
         out = plain_surface(h, dx, dy, self.chop, self.spacing)
-        return Frame(float(t), 0, (out,), (self.patch,), PLAIN_OUTPUTS)
+        return Frame(float(t), 0, {0: out}, (self.patch,))
 
 
 @dataclass(frozen=True)
