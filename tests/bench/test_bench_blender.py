@@ -11,8 +11,8 @@ BLENDER = "Blender bake 484², disp + normal + foam, half EXR (zip)"
 
 
 def test_blenders_bake_is_timed_where_bpy_is_installed_and_names_bpy_where_not():
-    bake = blender_bake(resolution=8, frames=6)
-    assert bake.size == 64
+    bake = blender_bake(resolution=10, frames=8)  # long enough for its CPU to be read between two frames
+    assert bake.size == 100
     if blender_python():
         assert bake.fps is not None and bake.fps > 0, bake.detail
         assert bake.cpu_ms is not None and bake.cpu_ms > 0, bake.detail

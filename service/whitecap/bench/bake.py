@@ -67,7 +67,8 @@ def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, si
         return Throughput(what, device, None, f"failed: {one_line(error)}")
     if long.seconds <= short.seconds:
         return Throughput(what, device, None, f"too noisy: {3 * frames} frames took {long.seconds:.2f} s, "
-                                              f"{frames} took {short.seconds:.2f} s")
+                                              f"{frames} took {short.seconds:.2f} s",
+                          bytes_per_frame=long.bytes_per_frame)
     fps = 2 * frames / (long.seconds - short.seconds)
     cpu_ms = 1e3 * (long.cpu_s - short.cpu_s) / (2 * frames)
     return Throughput(what, device, fps,
@@ -111,14 +112,14 @@ def disk_bound(bytes_per_frame: float | None, device: str, files: int = DISK_FIL
 
 
 def bake_rows(config: OceanConfig, device: str, quick: bool) -> list[Throughput]:
-    """The bakes of each codec (the target's alone when quick), the codec bound, the disk bound."""
+    """The bakes of each codec (the default's alone when quick), the codec bound, the disk bound."""
     from whitecap.bench.codecs import codec_bound
 
     rows = [cli_bake(config, device, c, FRAMES[quick]) for c in (BAKE_COMPRESSIONS[:1] if quick else BAKE_COMPRESSIONS)]
     rows.append(codec_bound(config, device, BOUND_COMPRESSION))
-    uncompressed = _find(rows, bake_what("none"))
+    sizes = [r.bytes_per_frame for r in rows if r.what == bake_what("none")]  # known even where its rate is not
     if not quick:
-        rows.append(disk_bound(uncompressed.bytes_per_frame if uncompressed else None, device))
+        rows.append(disk_bound(sizes[0] if sizes else None, device))
     return rows
 
 
