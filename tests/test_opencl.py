@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from helpers import rms_angle_degrees, rms_relative
-from whitecap.ocean import Ocean
 from whitecap import opencl
+from whitecap.errors import WhitecapError
+from whitecap.ocean import Ocean
 from whitecap.runtime import choose_device
 from whitecap.strategies import LANES, STRATEGIES, choose_strategy, packed_h0, runnable_strategies
 from whitecap.sea import SeaState
@@ -122,7 +123,7 @@ def test_the_strategy_follows_the_device_and_the_environment(device, monkeypatch
     assert choose_strategy(info, 256, "groups").name == "groups"
     assert runnable_strategies(info, 256)[0] == choose_strategy(info, 256).name
     monkeypatch.setenv("WHITECAP_FFT", "radix-3")
-    with pytest.raises(ValueError, match="WHITECAP_FFT must be one of groups, lanes"):
+    with pytest.raises(WhitecapError, match="WHITECAP_FFT: must be one of groups, lanes"):
         choose_strategy(info, 256)
 
 
@@ -134,7 +135,7 @@ def test_a_strategy_whose_kernels_outgrow_local_memory_is_not_chosen(device, mon
     assert max(STRATEGIES["lanes"](info, too_big).local_memory().values()) > info.device.local_mem_size
     monkeypatch.delenv("WHITECAP_FFT")
     assert choose_strategy(info, too_big).name == "groups"
-    with pytest.raises(ValueError, match="needs .* bytes of local memory"):
+    with pytest.raises(WhitecapError, match="needs .* bytes of local memory"):
         choose_strategy(info, too_big, "lanes")
 
 

@@ -16,6 +16,7 @@ from typing import ClassVar
 import numpy as np
 import pyopencl as cl
 
+from whitecap.errors import WhitecapError
 from whitecap.fields import PAIRS
 from whitecap.runtime import DeviceInfo, build_program
 from whitecap.schema import kernel_defines
@@ -326,15 +327,16 @@ def runnable_strategies(device: DeviceInfo, size: int) -> tuple[str, ...]:
 
 
 def choose_strategy(device: DeviceInfo, size: int, requested: str | None = None) -> FFTStrategy:
-    """requested (or WHITECAP_FFT) where it fits, else the device's first candidate that fits."""
+    """requested (or WHITECAP_FFT) where it fits (else a WhitecapError naming it), else the device's first
+    candidate that fits."""
     name = requested or os.environ.get(ENV) or None
     if name is not None:
         if name not in STRATEGIES:
-            raise ValueError(f"{ENV} must be one of {', '.join(STRATEGIES)}, got {name!r}")
+            raise WhitecapError(ENV, f"must be one of {', '.join(STRATEGIES)}, got {name!r}")
         strategy = STRATEGIES[name](device, size)
         if reason := strategy.unfit():
             others = [n for n in STRATEGIES if n != name]
-            raise ValueError(f"{reason}: use {ENV}={others[0]}")
+            raise WhitecapError(ENV, f"{reason}: use {ENV}={others[0]}")
         return strategy
     for name in candidates(device):
         strategy = STRATEGIES[name](device, size)

@@ -22,7 +22,7 @@ def assert_within_bounds(ocean: Ocean, t: float) -> None:
     report = ocean.report().as_dict()
     assert all(np.isfinite(v).all() for v in report.values() if v is not None), report
     chop = ocean.settings.chop
-    for fields, plan in zip(frame.cascades, ocean.plan.cascades):
+    for fields, plan in zip(frame.fields.values(), ocean.plan.cascades):
         for name, array in fields.items():
             assert np.isfinite(array).all(), name
         bound = plan.amplitude_sum * (1 + BOUND_SLACK) + 1e-30  # max |h~(k, t)| summed: holds at every t
