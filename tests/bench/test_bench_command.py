@@ -26,8 +26,10 @@ def test_quick_run_writes_its_files(tmp_path):
     data = json.loads((tmp_path / "bench.json").read_text())
     results = data["results"]
     whitecap_rows = [t for t in data["throughput"] if not t["what"].startswith("Blender")]
-    # the zip bake, its codec bound, 1 and 8 subscribers
-    assert [(t["fps"] or 0) > 0 for t in whitecap_rows] == [True] * 4, whitecap_rows
+    # the bake and its codec bound; the stream to 1 and 8 subscribers, each beside the loopback socket's bound
+    assert all((t["fps"] or 0) > 0 for t in whitecap_rows), whitecap_rows
+    streams = [t["what"].split(",")[0] for t in whitecap_rows if t["what"].startswith(("stream", "loopback"))]
+    assert streams == ["stream 512²", "loopback socket"] * 2, whitecap_rows
     [blender] = [t for t in data["throughput"] if t["what"].startswith("Blender")]  # quick: 484² only
     assert blender["what"].startswith("Blender bake 484²")
     assert (blender["fps"] or 0) > 0 or blender["detail"].startswith("not available: bpy"), blender
