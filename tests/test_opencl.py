@@ -48,7 +48,8 @@ def assert_close(a, b):
 @pytest.mark.parametrize("normals", ["spectral", "finite-difference"])
 @pytest.mark.parametrize("sea", sorted(SEAS))
 def test_every_output_matches_the_reference(device, size, normals, sea):
-    ref, cl = pair(device, SEAS[sea], size=size, normals=normals)
+    # a short foam history: its length is test_foam_history_matches_the_reference_over_many_steps's subject
+    ref, cl = pair(device, SEAS[sea], size=size, normals=normals, foam=FoamSettings(warmup=0.2))
     for t in (0.0, 9.5):
         assert_close(ref.frame(t, OUTPUTS), cl.frame(t, OUTPUTS))
 
