@@ -40,23 +40,27 @@ class StrainStatistics:
     @classmethod
     def of(cls, modes: list[tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]], chop: float) -> "StrainStatistics":
         """modes: per cascade (kx, ky, P(k) per-mode variance as the foam grid sees it, ω(k))."""
-        omegas, weights = [], []
+        omegas, powers, strains = [], [], []
         for kx, ky, power, omega in modes:
             live = power > 0.0
-            k = np.hypot(kx[live], ky[live])
-            m = chop * np.stack([-kx[live] ** 2 / k, -ky[live] ** 2 / k, -kx[live] * ky[live] / k])
-            weights.append(2.0 * power[live] * m[:, None, :] * m[None, :, :])
+            kx, ky = kx[live], ky[live]
+            k = np.hypot(kx, ky)
+            strains.append(chop * np.stack([-kx**2 / k, -ky**2 / k, -kx * ky / k]))
+            powers.append(2.0 * power[live])
             omegas.append(omega[live])
         if not omegas or not sum(o.size for o in omegas):
             return cls(np.zeros(0), np.zeros((0, 3, 3)))
-        omega, weight = np.concatenate(omegas), np.concatenate(weights, axis=-1)
+        omega, power, m = np.concatenate(omegas), np.concatenate(powers), np.concatenate(strains, axis=-1)
         edges = np.geomspace(omega.min(), omega.max() * (1 + 1e-12), _BINS + 1)
         bins = np.clip(np.searchsorted(edges, omega, side="right") - 1, 0, _BINS - 1)
-        total = np.stack([np.bincount(bins, weight[i, j], _BINS) for i in range(3) for j in range(3)], -1)
-        mean_omega = np.bincount(bins, omega * weight[0, 0] + omega * weight[1, 1], _BINS)
-        norm = total[:, 0] + total[:, 4]
+        total = np.empty((_BINS, 3, 3))
+        for i in range(3):  # the bins' sums of 2 P m_i m_j, one product at a time: no (3, 3, modes) array
+            for j in range(i, 3):
+                total[:, i, j] = total[:, j, i] = np.bincount(bins, power * m[i] * m[j], _BINS)
+        mean_omega = np.bincount(bins, omega * (power * m[0] * m[0]) + omega * (power * m[1] * m[1]), _BINS)
+        norm = total[:, 0, 0] + total[:, 1, 1]
         keep = norm > 0.0
-        return cls(mean_omega[keep] / norm[keep], total[keep].reshape(-1, 3, 3))
+        return cls(mean_omega[keep] / norm[keep], total[keep])
 
     def series(self, step: float, length: int) -> np.ndarray:
         """J at lattice lags 0, step, ..., (length - 1) step back from now, (samples, length): draws of the
