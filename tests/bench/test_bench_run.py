@@ -41,11 +41,20 @@ def test_every_case_is_timed_and_compared(device):
         if r.case.cascades == 1 and r.case.outputs in ("frame", "all"):
             assert r.resolution.normal_deg > 0.0 and r.resolution.jacobian > 0.0
         if r.case.implementation in (WHITECAP, WHITECAP_GROUPS):
-            assert r.errors.height < 1e-5 and r.launches >= 2 * r.case.cascades, r.case
+            assert r.errors.height < 1e-5 and r.launches >= 2, r.case  # at least the FFT's two passes
         if r.case.implementation == REFERENCE:
             assert r.errors.height == 0.0 and r.launches is None
         if r.case.implementation == "numpy float64":
             assert r.errors.height < 1e-12
+
+
+def test_a_frames_cascades_share_one_launch_sequence(device):
+    _, results = bench(device)
+    launches = {(r.case.size, r.case.outputs, r.case.normals, r.case.cascades): r.launches
+                for r in results if r.case.implementation == WHITECAP}
+    for (size, outputs, normals, cascades), count in launches.items():
+        if cascades > 1:  # means over the timed frames, foam's history steps among them: within one launch
+            assert count < launches[size, outputs, normals, 1] + 1.0, (size, outputs, normals)
 
 
 def test_the_files_hold_the_run(device, tmp_path):
