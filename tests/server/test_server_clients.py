@@ -22,7 +22,7 @@ def test_the_hello_and_info_publish_the_schema_the_stream_is_read_with(shared_se
     with Stream(shared_service.ws_url, ["normal", "foam"], cascades=[1], lod=1, dtype="f16", rate=20) as stream:
         frame = next(stream.frames(1))
     assert stream.hello["outputs"] == info["outputs"] == schema.published()
-    assert stream.hello["wire"] == schema.published_wire()
+    assert stream.hello["wire"] == info["wire"] == schema.published_wire()
     assert stream.wire.channels == schema.OUTPUTS and dict(stream.wire.dtypes) == {0: "f32", 1: "f16"}
     assert {k: (a.shape, a.dtype.name) for k, a in frame.arrays.items()} == {
         ("normal", 1): ((16, 16, 3), "float16"), ("foam", 1): ((16, 16), "float16")}

@@ -9,7 +9,7 @@ from contextlib import asynccontextmanager
 from whitecap.config import OceanConfig
 from whitecap.errors import WhitecapError
 from whitecap.ocean import Frame, Ocean
-from whitecap.schema import CHANNELS, published
+from whitecap.schema import CHANNELS, published, published_wire
 from whitecap.sea import SeaState
 from whitecap.server.clock import SimClock
 from whitecap.server.follower import FollowedClock, Follower
@@ -147,6 +147,7 @@ class Service:
                           "band": list(c.band)} for c in ocean.plan.cascades],
             "channels": dict(CHANNELS),
             "outputs": published(),
+            "wire": published_wire(),
             "limits": self.limits.model_dump(),
             "auth": self.options.token is not None,
             "shm": None if self.ring is None else {
