@@ -22,6 +22,13 @@ class OutputSpec:
         """The output's index in the stream's frame entries and the ring's table (clients/PROTOCOL.md)."""
         return OUTPUTS.index(self.name)
 
+    @property
+    def exr_channels(self) -> tuple[str, ...]:
+        """Its channels in a whitecap-layout EXR file, one per component: `height`, `normal.X`, ..."""
+        if self.components == 1:
+            return (self.name,)
+        return tuple(f"{self.name}.{axis}" for axis in "XYZW"[:self.components])
+
 
 SPECS = (
     OutputSpec("height", 1, "h, m"),
@@ -33,6 +40,7 @@ SPECS = (
 OUTPUTS = tuple(spec.name for spec in SPECS)
 CHANNELS = {spec.name: spec.components for spec in SPECS}
 OUTPUT_BITS = {spec.name: spec.bit for spec in SPECS}
+EXR_CHANNELS = {spec.name: spec.exr_channels for spec in SPECS}
 
 
 def kernel_defines() -> dict[str, int]:
@@ -42,8 +50,8 @@ def kernel_defines() -> dict[str, int]:
 
 def published() -> list[dict[str, object]]:
     """The outputs as /v1/info and the stream's hello give them to clients."""
-    return [{"name": s.name, "components": s.components, "code": s.code, "bit": s.bit, "meaning": s.meaning}
-            for s in SPECS]
+    return [{"name": s.name, "components": s.components, "code": s.code, "bit": s.bit, "meaning": s.meaning,
+             "exr_channels": list(s.exr_channels)} for s in SPECS]
 
 
 # The wire (clients/PROTOCOL.md, clients/SHM.md): magic, codes and layouts, little-endian, each layout a

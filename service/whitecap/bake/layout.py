@@ -18,6 +18,7 @@ import numpy as np
 
 from whitecap.bake.options import BakeOptions, frame_number
 from whitecap.ocean import Frame
+from whitecap.schema import EXR_CHANNELS
 
 FILE_DIGITS = {"whitecap": 6, "blender": 4}
 WHITECAP_UNITS = "height, displacement: m; normal: unit vector, z up; jacobian, foam: dimensionless"
@@ -86,7 +87,7 @@ def _whitecap(frame: Frame, options: BakeOptions, parameters: dict[str, Any], ve
         for name in options.file_outputs:
             value = fields[name]
             if value.ndim == 3:
-                channels.update({f"{name}.{axis}": value[..., i] for i, axis in enumerate("XYZ")})
+                channels.update({channel: value[..., i] for i, channel in enumerate(EXR_CHANNELS[name])})
             else:
                 channels[name] = value
         meta = attributes(frame, c, options, parameters, version, WHITECAP_UNITS, WHITECAP_AXES)

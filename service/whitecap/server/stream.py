@@ -12,14 +12,15 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from whitecap.ocean import Frame
-from whitecap.schema import CHANNELS
+from whitecap.schema import (CHANNELS, STREAM_ALIGN, STREAM_DTYPES, STREAM_ENTRY, STREAM_HEADER, STREAM_MAGIC,
+                             struct_format)
 from whitecap.server.tiles import NUMPY, Region, cut
 from whitecap.settings import OUTPUTS, Output
 
-MAGIC = b"WCF1"
-FRAME_HEADER = struct.Struct("<4sHHQdIB3x")  # magic, header bytes, entries, frame, t, sea version, lod
-ENTRY = struct.Struct("<BBBBHHII")  # channel, cascade, components, dtype, width, height, offset, bytes
-DTYPE_CODES = {"f32": 0, "f16": 1}
+MAGIC = STREAM_MAGIC
+FRAME_HEADER = struct.Struct(struct_format(STREAM_HEADER))
+ENTRY = struct.Struct(struct_format(STREAM_ENTRY))
+DTYPE_CODES = STREAM_DTYPES
 CONTROL_BACKLOG = 16
 MIN_RATE = 1.0e-3  # Hz: one frame each 1000 s
 
@@ -76,7 +77,7 @@ def encode_frame(frame: Frame, view: View) -> bytes:
         rows, cols = array.shape[:2]
         entries.append(ENTRY.pack(OUTPUTS.index(name), cascade, CHANNELS[name], DTYPE_CODES[view.dtype],
                                   cols, rows, at, array.nbytes))
-        pad = -array.nbytes % 8
+        pad = -array.nbytes % STREAM_ALIGN
         parts += [memoryview(array).cast("B"), b"\0" * pad]
         at += array.nbytes + pad
     head = FRAME_HEADER.pack(MAGIC, header_bytes, len(arrays), frame.index, frame.t, frame.sea_version, view.lod)
