@@ -23,7 +23,7 @@ settings.load_profile("ci")
 STRESS_TIER = (  # node-id prefixes of slow tests in modules that are otherwise fast
     "tests/test_opencl.py::test_large_grids_match_the_reference",
     "tests/bench/test_bench_command.py::test_quick_run",
-    "tests/bake/test_bake_dask.py::test_an_unreachable_scheduler",  # waits out Dask's connect timeout
+    "tests/render/test_render_regression.py::test_the_numpy_renderer_passes_the_image_metrics",  # every view
 )
 
 

@@ -35,6 +35,6 @@ def test_grid_size_extremes_give_finite_fields(device, size):
     foam = FoamSettings(warmup=0.2)  # a short history: the grid's size is under test, not the history's length
     o = Ocean(sea, size=size, patch=5000.0, chop=3.0, cascades=2, foam=foam, backend="opencl", device=device)
     f = o.frame(1e9, OUTPUTS)
-    for c in f.cascades:
+    for c in range(2):
         for name in OUTPUTS:
-            assert np.all(np.isfinite(c[name])), name
+            assert np.all(np.isfinite(f.cascade(c)[name])), (c, name)

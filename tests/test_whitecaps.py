@@ -21,7 +21,7 @@ def fully_developed(u10: float, direction: float = 0.0) -> SeaState:
 
 def coverage(ocean: Ocean) -> float:
     """Mean foam over the tile and over frames 2 s apart: the whitecap fraction W."""
-    return float(np.mean([ocean.frame(t, ("foam",)).foam.mean() for t in TIMES]))
+    return float(np.mean([ocean.frame(t, ("foam",)).cascade(0)["foam"].mean() for t in TIMES]))  # cascade 0 holds it
 
 
 def test_monahan_curve():

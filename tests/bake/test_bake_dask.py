@@ -61,12 +61,11 @@ def scheduler(tmp_path):
                                            "--host", "127.0.0.1"], stdout=logs, stderr=logs))
         yield address
     finally:
-        for p in reversed(processes):
+        for p in reversed(processes):  # the worker first, while its scheduler still answers its goodbye
             p.terminate()
-        for p in processes:
             try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
+                p.wait(timeout=5)
+            except subprocess.TimeoutExpired:  # a worker can hang in its graceful close: the cluster is ours
                 p.kill()
                 p.wait()
         logs.close()
