@@ -9,7 +9,7 @@ from service_attacks import memory_kb, serving
 
 from stress_scale import scaled
 
-pytestmark = pytest.mark.stress
+pytestmark = [pytest.mark.stress, pytest.mark.alone]
 WARM_UP = 100
 KB_PER_CHANGE = 1.5  # the bound, 1.5 MB over 1 000 changes: keeping every version cost 2.9 kB each here
 SEAS = ({"spectrum": "jonswap", "wind_speed": 9.0, "fetch": 5e4}, {"spectrum": "jonswap", "hs": 1.5, "tp": 7.0})
