@@ -52,8 +52,8 @@ DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in runnable_strategies(
 
 @pytest.fixture(params=[d.index for d in DEVICES] or [None], ids=[d.index for d in DEVICES] or ["no-device"])
 def each_device(request: pytest.FixtureRequest) -> str:
-    """A device index with its default FFT strategy: for the physics over the engine (foam coverage),
-    whose kernels the `device` tests check strategy by strategy."""
+    """A device index with its default FFT strategy, for a test in a kernel-test module (STRATEGY_TESTS)
+    that checks what lies over the kernels, not each strategy (elsewhere `device` is just that)."""
     if request.param is None:
         pytest.fail("no OpenCL device with fp64 found: install pocl-binary-distribution")
     return request.param

@@ -44,29 +44,29 @@ def check_against_monahan(winds: tuple[float, ...], found: list[float]) -> None:
     assert all(b > a for a, b in zip(found, found[1:])), f"coverage must grow with the wind: {found}"
 
 
-def test_coverage_follows_monahan_on_a_small_grid(each_device):
+def test_coverage_follows_monahan_on_a_small_grid(device):
     winds = (3.0, 8.0, 15.0, 25.0)
-    check_against_monahan(winds, coverage_table(each_device, 128, 1, 1000.0, winds))
+    check_against_monahan(winds, coverage_table(device, 128, 1, 1000.0, winds))
 
 
 @pytest.mark.stress
 @pytest.mark.parametrize(("size", "cascades"), [(128, 1), (256, 3)])
 @pytest.mark.parametrize("patch", [1000.0, 400.0])
-def test_coverage_follows_monahan_at_two_grids_and_two_patches(each_device, size, cascades, patch):
+def test_coverage_follows_monahan_at_two_grids_and_two_patches(device, size, cascades, patch):
     winds = (3.0, 8.0, 12.0, 20.0, 25.0)
-    check_against_monahan(winds, coverage_table(each_device, size, cascades, patch, winds))
+    check_against_monahan(winds, coverage_table(device, size, cascades, patch, winds))
 
 
-def test_the_default_sea_shows_some_foam(each_device):
+def test_the_default_sea_shows_some_foam(device):
     sea = SeaState(spectrum="jonswap", wind_speed=10.0, fetch=100e3)
-    assert coverage(Ocean(sea, device=each_device)) >= 1e-3
+    assert coverage(Ocean(sea, device=device)) >= 1e-3
 
 
-def test_a_sea_without_wind_foams_as_its_implied_wind_says(each_device):
+def test_a_sea_without_wind_foams_as_its_implied_wind_says(device):
     sea = SeaState(spectrum="pierson-moskowitz", hs=2.0, tp=8.0)
     u10 = implied_wind(sea)
     assert u10 == pytest.approx(0.855 * 9.81 / (2 * math.pi / 8.0))
-    assert 0.5 <= coverage(Ocean(sea, size=128, device=each_device)) / monahan_coverage(u10) <= 2.0
+    assert 0.5 <= coverage(Ocean(sea, size=128, device=device)) / monahan_coverage(u10) <= 2.0
 
 
 def test_a_calm_sea_and_a_flat_one_never_foam(device):
@@ -76,22 +76,22 @@ def test_a_calm_sea_and_a_flat_one_never_foam(device):
     assert flat.frame(50.0, ("foam",)).foam.max() == 0.0
 
 
-def test_coverage_scale_is_the_artists_knob(each_device):
+def test_coverage_scale_is_the_artists_knob(device):
     sea = fully_developed(12.0)
-    plain, double = (coverage(Ocean(sea, size=128, device=each_device, foam=FoamSettings(coverage=k)))
+    plain, double = (coverage(Ocean(sea, size=128, device=device, foam=FoamSettings(coverage=k)))
                      for k in (1.0, 2.0))
     assert 1.5 < double / plain < 2.6
 
 
-def test_whitecaps_ride_the_crests(each_device):
-    ocean = Ocean(fully_developed(20.0), size=256, cascades=3, device=each_device)
+def test_whitecaps_ride_the_crests(device):
+    ocean = Ocean(fully_developed(20.0), size=256, cascades=3, device=device)
     frame = ocean.frame(120.0, ("foam", "height"), cascades=(0,))
     assert np.corrcoef(frame.foam.ravel(), frame.height.ravel())[0, 1] > 0.05
 
 
 @pytest.mark.parametrize("direction", [0.0, 90.0])
-def test_foam_streaks_along_the_wind(each_device, direction):
-    ocean = Ocean(fully_developed(15.0, direction), size=256, patch=250.0, device=each_device)
+def test_foam_streaks_along_the_wind(device, direction):
+    ocean = Ocean(fully_developed(15.0, direction), size=256, patch=250.0, device=device)
     along, across = 0.0, 0.0
     for t in (100.0, 120.0, 140.0):
         foam = ocean.frame(t, ("foam",)).foam

@@ -9,8 +9,8 @@ from whitecap.bench.bake_profile import bake_profile_table, profile_bake
 from whitecap.config import load_config
 
 
-def test_the_stage_profile_times_every_stage_of_the_bakes_own_pipeline(each_device):
-    profile = profile_bake(load_config(None), each_device, "zip", quick=True, size=64)
+def test_the_stage_profile_times_every_stage_of_the_bakes_own_pipeline(device):
+    profile = profile_bake(load_config(None), device, "zip", quick=True, size=64)
     assert profile.note == "" and profile.frames > 0
     assert {"compute", "channels", "encode", "hash", "write", "fsync", "rename"} <= set(profile.stages_ms)
     assert set(profile.stages_ms) <= set(STAGES)
@@ -26,8 +26,8 @@ def test_the_disk_bound_writes_and_fsyncs_files_of_the_bakes_size():
 
 
 @pytest.mark.stress
-def test_the_bake_row_is_the_commands_marginal_rate_and_cpu(each_device):
-    row = cli_bake(load_config(None), each_device, "zip", frames=2, size=32)
+def test_the_bake_row_is_the_commands_marginal_rate_and_cpu(device):
+    row = cli_bake(load_config(None), device, "zip", frames=2, size=32)
     assert row.fps is not None and row.fps > 0, row.detail
     assert row.cpu_ms > 0 and row.bytes_per_frame > 0
     assert row.detail.startswith("`whitecap bake` in a child process, marginal of 2 and 6 frames")

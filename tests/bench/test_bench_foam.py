@@ -5,8 +5,8 @@ from whitecap.settings import OceanSettings
 from whitecap.whitecaps import monahan_coverage
 
 
-def test_foam_rows_measure_coverage_beside_monahan(each_device, tmp_path):
-    run = measure_foam(OceanSettings(size=64, patch=400.0), each_device, quick=True)
+def test_foam_rows_measure_coverage_beside_monahan(device, tmp_path):
+    run = measure_foam(OceanSettings(size=64, patch=400.0), device, quick=True)
     assert [c.wind for c in run.coverage] == list(QUICK_WINDS)
     assert all(c.monahan == monahan_coverage(c.wind) for c in run.coverage)
     assert run.coverage[-1].measured > run.coverage[0].measured > 0.0
