@@ -58,6 +58,10 @@ inline void store_rows(__local const cvec* x, __global float* out, size_t re_at,
         }
 }
 
+/* Whether every column x0 ... x0 + L - 1 of a lane group lies beyond a cascade's reach (|m| > reach for each):
+   pass 1 skips those columns and pass 2 takes them as zero. */
+inline int beyond_reach(int x0, int reach) { return x0 > reach && x0 + WC_LANES - 1 < WC_N - reach; }
+
 /* Global size (N / WC_LANES, count): lanes are the columns x0 + l. In lane-group blocks (g = x0 / L):
    h0 and omega as evolve.h reads them at group g N + ky; spectrum: (P, N, N), plane p in lane-group blocks of y.
    Bit p of hermitian: plane p holds one real field, so its spectrum is Hermitian and its column
@@ -71,7 +75,7 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     int x0 = get_global_id(0) * WC_LANES, c = get_global_id(1);
     int wanted = x0 <= WC_N / 2 ? (1 << planes_count) - 1 : ((1 << planes_count) - 1) & ~hermitian;
     int reach = grids[first + c].reach;
-    if (!wanted || (x0 > reach && x0 + WC_LANES - 1 < WC_N - reach)) return; /* pass 2 takes them as zero */
+    if (!wanted || beyond_reach(x0, reach)) return; /* pass 2 takes them as zero */
     size_t cascade = (size_t)(first + c) * WC_N * WC_N, group = cascade / WC_LANES + (size_t)x0 * WC_N / WC_LANES;
     float dk = grids[first + c].dk, lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
@@ -94,8 +98,7 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
 /* Column kx of the column pass's lane-group block: zero where the whole lane group of columns lies beyond the
    reach (the column pass skipped it). */
 inline cvec column_at(__global const cfloat* block, int kx, int reach) {
-    int g = kx & ~(WC_LANES - 1); /* every |m| of the group's columns above reach: reach < g, g + L - 1 < N - reach */
-    return g > reach && g + WC_LANES - 1 < WC_N - reach ? cvec_of(0.0f, 0.0f) : load_lanes(block + kx * WC_LANES);
+    return beyond_reach(kx & ~(WC_LANES - 1), reach) ? cvec_of(0.0f, 0.0f) : load_lanes(block + kx * WC_LANES);
 }
 
 /* Rows y0 ... y0 + L - 1 of a plane from the column pass's lane-group block, transformed along kx. */

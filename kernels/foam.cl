@@ -45,7 +45,7 @@ __kernel void summed_strain(__global const float* fields, const int cascade_stri
     for (int c = count - 1; c >= 0; --c) {
         __global const float* own = fields + (size_t)c * cascade_stride;
         float4 here = cascade_strain(own, slots, grids[first + c], ix, iy, chop, spectral);
-        s = (fresh && c == count - 1) ? here : here + s;
+        s += here;
     }
     strain[i] = s.x;
     strain[i + plane] = s.y;

@@ -71,9 +71,8 @@ def test_device_choice_by_index_and_a_clear_error_for_none(device):
 
 def test_a_failed_build_carries_its_log_options_and_files(device, monkeypatch, tmp_path):
     monkeypatch.setenv("WHITECAP_CACHE_DIR", str(tmp_path))
-    runtime = Runtime(choose_device(device)[0])
     with pytest.raises(KernelBuildError) as error:
-        runtime.program(("fft_groups.cl",), {"WC_N": 64, "WC_LANES": 1})  # WC_WG and friends missing
+        build_program(choose_device(device)[0], ("fft_groups.cl",), {"WC_N": 64, "WC_LANES": 1})  # no WC_WG
     assert "WC_WG" in error.value.log or "WC_LOG2N" in error.value.log
     assert "-DWC_N=64" in error.value.options
     assert "fft_groups.cl" in str(error.value)

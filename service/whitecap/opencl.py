@@ -126,7 +126,7 @@ class OpenCLBackend:
         n = self.size = self.settings.size
         self.strategy = choose_strategy(info, n, strategy)
         self.runtime = rt = Runtime(info, profiling)
-        program = rt.program(self.strategy.sources, self.strategy.defines())
+        program = self.strategy.program()
         self.fft = self.strategy.bind(program)
         self.assemble, self.sum_strain, self.accumulate = (
             cl.Kernel(program, name) for name in ("assemble_surface", "summed_strain", "accumulate_foam"))

@@ -189,9 +189,6 @@ class Runtime:
             self.events.append((stage, event))
         return event
 
-    def program(self, sources: tuple[str, ...], defines: dict[str, int]) -> cl.Program:
-        return build_program(self.info, sources, defines)
-
     def upload(self, array: np.ndarray) -> cl.Buffer:
         flags = cl.mem_flags.READ_ONLY | cl.mem_flags.COPY_HOST_PTR
         return cl.Buffer(self.context, flags, hostbuf=np.ascontiguousarray(array))

@@ -11,6 +11,7 @@ work-item loops."""
 import dataclasses
 import os
 from dataclasses import dataclass
+from functools import cached_property
 from typing import ClassVar
 
 import numpy as np
@@ -39,10 +40,6 @@ class KernelArgs:
 
     def values(self) -> tuple:
         return tuple(getattr(self, f.name) for f in dataclasses.fields(self))
-
-    def local_bytes(self) -> int:
-        """Local memory passed as arguments (cl.LocalMemory), beside what the kernel declares itself."""
-        return sum(v.size for v in self.values() if isinstance(v, cl.LocalMemory))
 
 
 @dataclass(frozen=True)
@@ -175,10 +172,10 @@ class FFTStrategy:
         """Work-items per work-group of that kernel's launches."""
         return 1
 
-    def local_memory(self) -> dict[str, int]:
+    def local_memory(self, program: cl.Program | None = None) -> dict[str, int]:
         """Bytes of local memory each FFT kernel needs, as its build reports (CL_KERNEL_LOCAL_MEM_SIZE); none
         of them takes local memory as an argument."""
-        program, device = self.program(), self.device.device
+        program, device = program or self.program(), self.device.device
         return {name: cl.Kernel(program, name).get_work_group_info(cl.kernel_work_group_info.LOCAL_MEM_SIZE, device)
                 for name in self.kernel_names}
 
@@ -189,7 +186,7 @@ class FFTStrategy:
         except cl.Error as error:  # whitecap.runtime.KernelBuildError is one
             return f"its kernels do not build: {str(error).splitlines()[0]}"
         device = self.device.device
-        for name, needed in self.local_memory().items():
+        for name, needed in self.local_memory(program).items():
             kernel = cl.Kernel(program, name)
             if needed > device.local_mem_size:
                 return (f"the {self.name} FFT at N={self.size} needs {needed} bytes of local memory ({name}); "
@@ -266,12 +263,12 @@ class Groups(FFTStrategy):
     lanes = 1
     kernel_names = ("inverse_fft_rows_evolved", "inverse_fft_columns")
 
-    @property
+    @cached_property
     def items_per_line(self) -> int:
         return min(self.size // 4, WORK_GROUP)
 
-    @property
-    def column_batch(self) -> int:
+    @cached_property
+    def column_batch(self) -> int:  # device queries: once per strategy, not per launch
         """Columns per work-group of the column pass: up to 8 (a 64-byte cache line of float2), as many
         as half the local memory and the work-group size allow."""
         batch, device = 8, self.device.device
