@@ -13,9 +13,8 @@ from pathlib import Path
 
 from whitecap.bake.options import DEFAULT_COMPRESSION
 from whitecap.bench.blender import TARGET_SIZE
-from whitecap.bench.references import settings_at
+from whitecap.bench.references import config_at
 from whitecap.bench.run import installed, one_line
-from whitecap.bench.service import toml_text
 from whitecap.bench.table import ms
 from whitecap.bench.targets import Target
 from whitecap.bench.throughput import Throughput
@@ -43,13 +42,15 @@ def bake_what(compression: str, size: int = BAKE_SIZE) -> str:
 
 
 def bake_config(config: OceanConfig, size: int) -> OceanConfig:
-    return OceanConfig(config.sea, settings_at(config, size, 1, config.ocean.normals))
+    return config_at(config, size, 1)
 
 
 def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, size: int = BAKE_SIZE) -> Throughput:
     """What a user's `whitecap bake` gets: the command in a child process (all outputs, --half), run for F
     and 3F frames; frames/s 2F / (t(3F) − t(F)) and CPU per frame the same difference of the child's
     user + system time, so its start-up (interpreter, OpenCL programs, foam history) cancels."""
+    from whitecap.bench.service import toml_text  # the service bench's imports (httpx, websockets) only here
+
     what = bake_what(compression, size)
     if not installed("OpenEXR"):
         return Throughput(what, device, None, "not available: OpenEXR is not installed here")

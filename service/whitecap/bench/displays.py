@@ -24,8 +24,7 @@ from pathlib import Path
 import httpx
 import numpy as np
 
-from whitecap.bench.references import settings_at
-from whitecap.bench.run import installed
+from whitecap.bench.references import config_at
 from whitecap.bench.service import running_service
 from whitecap.bench.subscriber import CHANNELS, LENGTH
 from whitecap.bench.table import Table, ms
@@ -180,10 +179,7 @@ def socket_bound(count: int, seconds: float, size: int = SIZE) -> Throughput:
 def measure_displays(config: OceanConfig, device: str, counts: tuple[int, ...] = SUBSCRIBERS,
                      seconds: float = 5.0, progress: Callable[[str], None] = lambda line: None) -> list[Throughput]:
     """A row per count for the stream, each followed by the loopback socket's bound for that count."""
-    if not installed("whitecap_client"):
-        return [Throughput(f"stream {SIZE}², subscriber processes", device, None,
-                           "not available: whitecap_client is not installed (pip install ./clients/python)")]
-    service_config = OceanConfig(config.sea, settings_at(config, SIZE, 1, config.ocean.normals))
+    service_config = config_at(config, SIZE, 1)
     epoch = time.time()
     rows = []
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-displays-") as folder, \
@@ -275,7 +271,7 @@ def point_queries(services: dict[str, httpx.Client], count: int, device: str) ->
 
 def measure_following(config: OceanConfig, device: str, changes: int = 5, queries: int = 100,
                       progress: Callable[[str], None] = lambda line: None) -> list[Latency]:
-    leader_config = OceanConfig(config.sea, settings_at(config, SIZE, FOLLOW_CASCADES, config.ocean.normals))
+    leader_config = config_at(config, SIZE, FOLLOW_CASCADES)
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-follow-") as folder, \
             running_service(leader_config, Path(folder, "leader"), device, "--clock", "wall",
                             "--epoch", repr(time.time())) as leader:

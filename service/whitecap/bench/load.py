@@ -16,7 +16,7 @@ from pathlib import Path
 import httpx
 import numpy as np
 
-from whitecap.bench.references import settings_at
+from whitecap.bench.references import config_at
 from whitecap.bench.service import Reception, Window, clock_offset, running_service, subscribe
 from whitecap.bench.table import Table, ms
 from whitecap.config import OceanConfig
@@ -171,8 +171,7 @@ async def _drive(service: ServiceProcess, settings: LoadSettings,
 
 
 def run_load(config: OceanConfig, device: str | None, settings: LoadSettings = LoadSettings()) -> LoadReport:
-    service_config = OceanConfig(config.sea, settings_at(config, settings.size, config.ocean.cascades,
-                                                         config.ocean.normals))
+    service_config = config_at(config, settings.size, config.ocean.cascades)
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-load-") as folder:
         with running_service(service_config, Path(folder), device, *settings.service_args()) as service:
             probe = HealthProbe(service.url, settings.health_period)

@@ -12,6 +12,11 @@ def settings_at(config: OceanConfig, size: int, cascades: int, normals: str) -> 
     return OceanSettings(**{**config.ocean.model_dump(), "size": size, "cascades": cascades, "normals": normals})
 
 
+def config_at(config: OceanConfig, size: int, cascades: int) -> OceanConfig:
+    """The run's sea and ocean on another grid (its own normals)."""
+    return OceanConfig(config.sea, settings_at(config, size, cascades, config.ocean.normals))
+
+
 class References:
     """Reference oceans and their frame at one time t, keyed by (size, normals, cascades, outputs)."""
 

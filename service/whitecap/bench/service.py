@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any
 
 import httpx
-from whitecap_client import AsyncStream
 
 from whitecap.config import OceanConfig
 from whitecap.server.process import READY_SECONDS, ServiceProcess
@@ -92,6 +91,8 @@ async def subscribe(url: str, subscription: dict, offset: float, window: Window,
                     first_frame_timeout: float = READY_SECONDS) -> None:
     """One WebSocket subscriber, reading every message until the window closes; counts the frames that
     arrive inside it, with their latency."""
+    from whitecap_client import AsyncStream  # websockets, only where a stream is measured
+
     first = True
     give_up = time.monotonic() + first_frame_timeout
     try:

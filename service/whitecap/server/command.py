@@ -9,9 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from pydantic import ValidationError
-
-from whitecap.config import ConfigError, add_config_options, config_from_args, describe_validation_error
+from whitecap.commands import flags_checked
+from whitecap.config import ConfigError, add_config_options, config_from_args
 from whitecap.errors import WhitecapError
 from whitecap.server.options import Limits, ServiceOptions
 from whitecap.server.wallclock import add_clock_options, check_clock, clock_options_from_args
@@ -62,15 +61,13 @@ def options_from_args(args: argparse.Namespace) -> ServiceOptions:
         channels = tuple(parse_outputs([part.strip() for part in args.shm_channels.split(",") if part.strip()]))
     except WhitecapError as error:
         raise ConfigError(f"shm_channels: {error.message}") from None
-    try:
+    with flags_checked():
         return ServiceOptions(
             host=args.host, port=args.port, token=_token(args), device=args.device, backend=args.backend,
             fps=args.fps, shm=args.shm, shm_slots=args.shm_slots, shm_channels=channels,
             cors_origins=tuple(args.cors_origin), allowed_hosts=tuple(args.allow_host), viewer=args.viewer,
             limits=Limits(**limits), clock=clock_options_from_args(args), follow=args.follow,
         )
-    except ValidationError as error:  # one line naming the flag's field, as config errors do
-        raise ConfigError(describe_validation_error(error)) from None
 
 
 def _token(args: argparse.Namespace) -> str | None:
