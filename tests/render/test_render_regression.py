@@ -69,15 +69,26 @@ def render(scene: Scene, shot: Shot, width: int, height: int) -> np.ndarray:
     return NumpyRenderer().render(scene, View(Camera((x, y, z), yaw, pitch, shot.fov), width, height, Sun(*shot.sun)))
 
 
+class Offscreen(dict):
+    """The NumPy renderer's picture of each (view, t), rendered when first asked for: a test of two views
+    renders two. Each picture at T is kept as an artefact."""
+
+    def __init__(self, scenes: dict[tuple[int, float], Scene], folder: Path) -> None:
+        super().__init__()
+        self.scenes, self.folder = scenes, folder
+
+    def __missing__(self, key: tuple[str, float]) -> np.ndarray:
+        name, t = key
+        shot = SHOTS[name]
+        picture = self[key] = render(self.scenes[shot.beaufort, t], shot, WIDTH, HEIGHT)
+        if t == T:
+            keep(picture, self.folder, f"numpy_{name}")
+        return picture
+
+
 @pytest.fixture(scope="module")
-def offscreen(scenes, tmp_path_factory) -> dict[tuple[str, float], np.ndarray]:
-    folder = tmp_path_factory.mktemp("offscreen-regression")
-    pictures = {}
-    for name, shot in SHOTS.items():
-        for t in (T, T + DT) if name in FLICKER_SHOTS else (T,):
-            pictures[name, t] = render(scenes[shot.beaufort, t], shot, WIDTH, HEIGHT)
-        keep(pictures[name, T], folder, f"numpy_{name}")
-    return pictures
+def offscreen(scenes, tmp_path_factory) -> Offscreen:
+    return Offscreen(scenes, tmp_path_factory.mktemp("offscreen-regression"))
 
 
 def white_fraction(image: np.ndarray) -> float:
