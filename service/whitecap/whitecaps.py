@@ -53,11 +53,14 @@ class StrainStatistics:
         omega, power, m = np.concatenate(omegas), np.concatenate(powers), np.concatenate(strains, axis=-1)
         edges = np.geomspace(omega.min(), omega.max() * (1 + 1e-12), _BINS + 1)
         bins = np.clip(np.searchsorted(edges, omega, side="right") - 1, 0, _BINS - 1)
-        total = np.empty((_BINS, 3, 3))
+        total, diagonal = np.empty((_BINS, 3, 3)), []
         for i in range(3):  # the bins' sums of 2 P m_i m_j, one product at a time: no (3, 3, modes) array
             for j in range(i, 3):
-                total[:, i, j] = total[:, j, i] = np.bincount(bins, power * m[i] * m[j], _BINS)
-        mean_omega = np.bincount(bins, omega * (power * m[0] * m[0]) + omega * (power * m[1] * m[1]), _BINS)
+                product = power * m[i] * m[j]
+                total[:, i, j] = total[:, j, i] = np.bincount(bins, product, _BINS)
+                if i == j < 2:
+                    diagonal.append(product)
+        mean_omega = np.bincount(bins, omega * diagonal[0] + omega * diagonal[1], _BINS)
         norm = total[:, 0, 0] + total[:, 1, 1]
         keep = norm > 0.0
         return cls(mean_omega[keep] / norm[keep], total[keep])
