@@ -2,7 +2,6 @@
 its body is read: a 100 MB chunked body leaves the service's memory and its health unmoved."""
 
 import json
-import threading
 
 import httpx
 import pytest
@@ -53,28 +52,19 @@ def test_a_change_without_the_token_is_refused_before_its_body(service):
 
 def test_a_100_mb_chunked_body_moves_neither_memory_nor_health(service):
     before = memory_kb(service.process.pid, "VmHWM")
-    sent = threading.Event()
+    health: list[int] = []  # asked from inside the body, so each answer comes while the body is unfinished
 
-    def upload() -> None:
-        def body():
-            yield b'{"points": ['
-            for _ in range(100 * 2**20 // len(PIECE)):
-                yield PIECE
-            sent.set()
+    def body():
+        yield b'{"points": ['
+        for piece in range(100 * 2**20 // len(PIECE)):
+            if piece % 4 == 0:
+                health.append(httpx.get(service.url + "/v1/health", timeout=10).status_code)
+            yield PIECE
 
-        try:
-            httpx.post(service.url + "/v1/query", content=body(), timeout=60)
-        except httpx.TransportError:
-            pass  # the service answered 413 and closed while the rest was on its way
-        sent.set()
-
-    uploader = threading.Thread(target=upload)
-    uploader.start()
-    answered = 0
-    while not sent.is_set():
-        assert httpx.get(service.url + "/v1/health", timeout=10).status_code == 200
-        answered += 1
-    uploader.join(60)
+    try:
+        httpx.post(service.url + "/v1/query", content=body(), timeout=60)
+    except httpx.TransportError:
+        pass  # the service answered 413 and closed while the rest was on its way
     grown_mb = (memory_kb(service.process.pid, "VmHWM") - before) / 1024
     assert grown_mb < 50, grown_mb  # the whole body held would be 100 MB, parsed 2.6 GB
-    assert answered >= 3, answered  # health kept answering while the body came (it was blocked for 19 s)
+    assert len(health) >= 3 and set(health) == {200}, health  # (health was once blocked for 19 s by such a body)
