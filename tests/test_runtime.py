@@ -19,6 +19,7 @@ LAUNCH_ARGS = {
     "inverse_fft_rows_evolved": strategies.EvolveArgs,
     "inverse_fft_columns": strategies.GroupsColumnsArgs,
     "assemble_surface": opencl.SurfaceArgs,
+    "texel_strain": opencl.TexelStrainArgs,
     "summed_strain": opencl.StrainArgs,
     "accumulate_foam": opencl.FoamStepArgs,
 }

@@ -49,15 +49,23 @@ class SurfaceArgs(KernelArgs):
 
 
 @dataclass(frozen=True)
-class StrainArgs(KernelArgs):
+class TexelStrainArgs(KernelArgs):
     fields: cl.Buffer
     cascade_stride: np.int32
     grids: cl.Buffer
     first: np.int32
-    count: np.int32
     slots: cl.Buffer
     chop: np.float32
     spectral: np.int32
+    texels: cl.Buffer
+
+
+@dataclass(frozen=True)
+class StrainArgs(KernelArgs):
+    texels: cl.Buffer
+    grids: cl.Buffer
+    first: np.int32
+    count: np.int32
     fresh: np.int32
     strain: cl.Buffer
 
@@ -128,8 +136,9 @@ class OpenCLBackend:
         self.runtime = rt = Runtime(info, profiling)
         program = self.strategy.program()
         self.fft = self.strategy.bind(program)
-        self.assemble, self.sum_strain, self.accumulate = (
-            cl.Kernel(program, name) for name in ("assemble_surface", "summed_strain", "accumulate_foam"))
+        self.assemble, self.texel_strain, self.sum_strain, self.accumulate = (
+            cl.Kernel(program, name) for name in ("assemble_surface", "texel_strain", "summed_strain",
+                                                  "accumulate_foam"))
         self.lanes = self.strategy.lanes
         self.cascades = len(plan.cascades)
         self.spectrum = uploaded_spectrum(rt, self.strategy, plan)
@@ -187,13 +196,19 @@ class OpenCLBackend:
 
     def _add_strain(self, first: int, count: int, packing: PackingBuffers) -> None:
         """The strain of cascades first ... at cascade 0's grid points into strain_g; the finest batch
-        writes, the others add."""
+        writes, the others add. Each cascade's strain at its own texels goes into partial_g first, which
+        holds nothing between one transform and the next."""
         n = self.size
-        fresh = first + count == self.cascades
+        common = self._common(packing)
         self.runtime.record("foam strain", launch(
-            self.runtime.queue, self.sum_strain, Geometry((n, n)),
-            StrainArgs(**self._common(packing), first=first, count=count, fresh=fresh, strain=self.strain_g)))
-        self.launches += 1
+            self.runtime.queue, self.texel_strain, Geometry((n // self.lanes, n, count)),
+            TexelStrainArgs(common["fields"], common["cascade_stride"], common["grids"], first, common["slots"],
+                            common["chop"], common["spectral"], self.partial_g)))
+        self.runtime.record("foam strain", launch(
+            self.runtime.queue, self.sum_strain, Geometry((n // self.lanes, n)),
+            StrainArgs(self.partial_g, common["grids"], first, count, first + count == self.cascades,
+                       self.strain_g)))
+        self.launches += 2
 
     def compute_frame(self, t: float, cascades: tuple[int, ...], outputs: frozenset[str], mix: FoamMix | None,
                       half: bool = False) -> list[dict[str, np.ndarray]]:
