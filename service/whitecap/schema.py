@@ -80,35 +80,62 @@ SHM_SLOT = (("seq", "u64"), ("frame", "u64"), ("t", "f64"), ("sea_version", "u32
             ("wall_time", "f64"), ("reserved", "u8[24]"))
 
 Layout = tuple[tuple[str, str], ...]
+PADDING = ("zero", "reserved")  # fields that carry no value
 
 
-def _count(kind: str) -> tuple[str, int]:
-    base, _, count = kind.partition("[")
-    return base, int(count.rstrip("]") or 1)
+@dataclass(frozen=True)
+class WireField:
+    """One field of a layout, parsed once: `f64[4]` is base f64, shape (4,); `char[8]` is base char, shape (8,)."""
+    name: str
+    base: str
+    shape: tuple[int, ...]
+    offset: int
+
+    @property
+    def count(self) -> int:
+        return self.shape[0] if self.shape else 1
+
+    @property
+    def nbytes(self) -> int:
+        return self.count * (1 if self.base == "char" else struct.calcsize(WIRE_TYPES[self.base]))
+
+    @property
+    def padding(self) -> bool:
+        return self.name in PADDING
+
+
+def fields(layout: Layout) -> tuple[WireField, ...]:
+    """The layout's fields at their offsets, packed in order without padding between them."""
+    out: list[WireField] = []
+    at = 0
+    for name, kind in layout:
+        base, _, bracket = kind.partition("[")
+        field = WireField(name, base, (int(bracket.rstrip("]")),) if bracket else (), at)
+        out.append(field)
+        at += field.nbytes
+    return tuple(out)
 
 
 def offsets(layout: Layout) -> list[tuple[int, str, str]]:
     """(offset, field, type) of each field, packed in order without padding."""
-    out, at = [], 0
-    for name, kind in layout:
-        out.append((at, name, kind))
-        base, count = _count(kind)
-        at += count * (1 if base == "char" else struct.calcsize(WIRE_TYPES[base]))
-    return out
+    return [(field.offset, name, kind) for field, (name, kind) in zip(fields(layout), layout)]
 
 
 def struct_format(layout: Layout) -> str:
     """The layout as a little-endian `struct` format; fields named zero or reserved are padding."""
     parts = []
-    for name, kind in layout:
-        base, count = _count(kind)
-        code = "x" if name in ("zero", "reserved") else WIRE_TYPES[base]
-        parts.append(f"{count}{code}" if count > 1 or base == "char" else code)
+    for field in fields(layout):
+        code = "x" if field.padding else WIRE_TYPES[field.base]
+        parts.append(f"{field.count}{code}" if field.count > 1 or field.base == "char" else code)
     return "<" + "".join(parts)
+
+
+def size(layout: Layout) -> int:
+    """The layout's bytes."""
+    return sum(field.nbytes for field in fields(layout))
 
 
 def published_wire() -> dict[str, object]:
     """The stream's codes, as the hello gives them to clients (channel codes are published())."""
     return {"magic": STREAM_MAGIC.decode(), "dtypes": dict(STREAM_DTYPES), "align": STREAM_ALIGN,
-            "header_bytes": struct.calcsize(struct_format(STREAM_HEADER)),
-            "entry_bytes": struct.calcsize(struct_format(STREAM_ENTRY))}
+            "header_bytes": size(STREAM_HEADER), "entry_bytes": size(STREAM_ENTRY)}

@@ -6,7 +6,6 @@ is enough on x86 (TSO). clients/c/whitecap_shm.h pairs them with acquire fences 
 """
 
 import os
-import struct
 import time
 import zlib
 from collections.abc import Mapping
@@ -24,25 +23,21 @@ DTYPE_F32 = schema.SHM_DTYPES["f32"]
 FLAG_CLOSED = schema.SHM_FLAGS["closed"]
 PAGE = 4096
 ALIGN = 64
-NUMPY_TYPES = {"u8": "u1", "u16": "<u2", "u32": "<u4", "u64": "<u8", "f64": "<f8"}
 
 
-def _numpy_type(kind: str) -> str:
-    """A wire type (u32, f64[4], char[8]) as a numpy one."""
-    base, _, bracket = kind.partition("[")
-    count = bracket.rstrip("]")
-    if base == "char":
-        return f"S{count}"
-    return f"({count},){NUMPY_TYPES[base]}" if count else NUMPY_TYPES[base]
+def _numpy_type(field: schema.WireField) -> str | tuple[str, tuple[int, ...]]:
+    """A wire field's type as a numpy one: char[8] is S8, f64[4] is four <f8."""
+    if field.base == "char":
+        return f"S{field.count}"
+    scalar = "<" + schema.WIRE_TYPES[field.base]
+    return (scalar, field.shape) if field.shape else scalar
 
 
 def _dtype(layout: schema.Layout) -> np.dtype:
-    """A schema layout as a numpy record at the same offsets; reserved bytes stay in the itemsize only."""
-    fields = [(at, name, kind) for at, name, kind in schema.offsets(layout) if name != "reserved"]
-    return np.dtype({"names": [name for _, name, _ in fields],
-                     "formats": [_numpy_type(kind) for _, _, kind in fields],
-                     "offsets": [at for at, _, _ in fields],
-                     "itemsize": struct.calcsize(schema.struct_format(layout))})
+    """A schema layout as a numpy record at the same offsets; padding stays in the itemsize only."""
+    kept = [field for field in schema.fields(layout) if not field.padding]
+    return np.dtype({"names": [field.name for field in kept], "formats": [_numpy_type(field) for field in kept],
+                     "offsets": [field.offset for field in kept], "itemsize": schema.size(layout)})
 
 
 HEADER = _dtype(schema.SHM_HEADER)
