@@ -26,8 +26,8 @@ def test_the_disk_bound_writes_and_fsyncs_files_of_the_bakes_size():
 
 
 @pytest.mark.stress
-def test_the_bake_row_is_the_commands_marginal_rate_and_cpu(device):
-    row = cli_bake(load_config(None), device, "zip", frames=2, size=32)
+def test_the_bake_row_watches_the_command_after_its_start_up(device):
+    row = cli_bake(load_config(None), device, "zip", frames=3, size=32)
     assert row.fps is not None and row.fps > 0, row.detail
-    assert row.cpu_ms > 0 and row.bytes_per_frame > 0
-    assert row.detail.startswith("`whitecap bake` in a child process, marginal of 2 and 6 frames")
+    assert row.bytes_per_frame > 0 and (row.cpu_ms is None or row.cpu_ms > 0)
+    assert row.detail.startswith("`whitecap bake` in a child process, 12 frames, watched after its first 3")

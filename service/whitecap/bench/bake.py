@@ -3,7 +3,6 @@ cores / the CPU one encode costs; the disk's: write + fsync of the same bytes, n
 targets that compare them and Blender's own bake from the same run."""
 
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -23,18 +22,13 @@ from whitecap.config import OceanConfig
 BAKE_SIZE = 512
 BOUND_COMPRESSION = "zip"  # the codec whose bound the bake is held to: the costliest per byte of the lossless ones
 BAKE_COMPRESSIONS = (DEFAULT_COMPRESSION, BOUND_COMPRESSION, "none")
-FRAMES = {True: 6, False: 20}  # by quick: the shorter of the two bakes; the longer has three times as many
+FRAMES = {True: 6, False: 20}  # by quick: frames a bake is given to start up before it is watched
+WATCHED = 4  # a bake runs this many times FRAMES
+POLL_S = 0.01
 CODEC_BOUND, DISK_BOUND = 0.9, 0.8  # the bake's share of its bound, at least
 BLENDER_FPS_RATIO, BLENDER_CPU_RATIO = 4.0, 0.3  # frames/s at least this times Blender's, CPU per frame at most
 DISK_FILES = 40
 FPS = 60.0
-
-
-@dataclass(frozen=True)
-class _Run:
-    seconds: float  # wall, the whole command
-    cpu_s: float  # the child's user + system time
-    bytes_per_frame: float
 
 
 def bake_what(compression: str, size: int = BAKE_SIZE) -> str:
@@ -46,9 +40,10 @@ def bake_config(config: OceanConfig, size: int) -> OceanConfig:
 
 
 def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, size: int = BAKE_SIZE) -> Throughput:
-    """What a user's `whitecap bake` gets: the command in a child process (all outputs, --half), run for F
-    and 3F frames; frames/s 2F / (t(3F) − t(F)) and CPU per frame the same difference of the child's
-    user + system time, so its start-up (interpreter, OpenCL programs, foam history) cancels."""
+    """What a user's `whitecap bake` gets: the command in a child process (all outputs, --half) baking
+    WATCHED * F frames. Frames/s from the files' write times and CPU per frame from the child's CPU time
+    sampled as the files appear, both after its first F frames, so its start-up (interpreter, OpenCL
+    programs, foam history) is left out."""
     from whitecap.bench.service import toml_text  # the service bench's imports (httpx, websockets) only here
 
     what = bake_what(compression, size)
@@ -58,40 +53,67 @@ def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, si
         with tempfile.TemporaryDirectory(prefix="whitecap-bench-bake-") as folder:
             toml = Path(folder) / "ocean.toml"
             toml.write_text(toml_text(bake_config(config, size).as_dict()))
-
-            def run(count: int) -> _Run:
-                return _run_command(Path(folder) / str(count), toml, device, compression, count)
-
-            run(2)  # the kernel cache warm, as a user's second bake finds it
-            short, long = run(frames), run(3 * frames)
+            _watched(Path(folder) / "warm", toml, device, compression, 2, 0)  # the kernel cache warm, as a
+            # user's second bake finds it
+            run = _watched(Path(folder) / "bake", toml, device, compression, WATCHED * frames, frames)
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
-    if long.seconds <= short.seconds:
-        return Throughput(what, device, None, f"too noisy: {3 * frames} frames took {long.seconds:.2f} s, "
-                                              f"{frames} took {short.seconds:.2f} s",
-                          bytes_per_frame=long.bytes_per_frame)
-    fps = 2 * frames / (long.seconds - short.seconds)
-    cpu_ms = 1e3 * (long.cpu_s - short.cpu_s) / (2 * frames)
-    return Throughput(what, device, fps,
-                      f"`whitecap bake` in a child process, marginal of {frames} and {3 * frames} frames: "
-                      f"{1e3 / fps:.1f} ms/frame, {ms(cpu_ms)} ms of CPU per frame, "
-                      f"{long.bytes_per_frame / 1e6:.2f} MB per frame; {3 * frames} frames in {long.seconds:.2f} s "
-                      f"end to end", cpu_ms=cpu_ms, bytes_per_frame=long.bytes_per_frame)
+    if run.fps is None:
+        return Throughput(what, device, None, f"too few frames seen: {run.detail}", bytes_per_frame=run.bytes_per_frame)
+    cpu = "" if run.cpu_ms is None else f", {ms(run.cpu_ms)} ms of CPU per frame"
+    return Throughput(what, device, run.fps,
+                      f"`whitecap bake` in a child process, {WATCHED * frames} frames, watched after its first "
+                      f"{frames}: {1e3 / run.fps:.1f} ms/frame{cpu}, {run.bytes_per_frame / 1e6:.2f} MB per frame; "
+                      f"{run.seconds:.2f} s end to end", cpu_ms=run.cpu_ms, bytes_per_frame=run.bytes_per_frame)
 
 
-def _run_command(out: Path, config: Path, device: str, compression: str, frames: int) -> _Run:
+@dataclass(frozen=True)
+class _Run:
+    seconds: float  # wall, the whole command
+    fps: float | None  # from the files' write times after the first `skip`
+    cpu_ms: float | None  # per frame, the child's CPU (every thread) between samples after the first `skip`
+    bytes_per_frame: float
+    detail: str = ""
+
+
+def _watched(out: Path, config: Path, device: str, compression: str, frames: int, skip: int) -> _Run:
+    """One `whitecap bake` of `frames` frames, its folder and CPU time polled while it runs."""
+    import psutil
+
     command = [sys.executable, "-m", "whitecap.cli", "bake", str(out), "--config", str(config), "--frames",
                str(frames), "--fps", str(FPS), "--half", "--compression", compression, "--device", device, "--quiet"]
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    start = time.perf_counter()
-    done = subprocess.run(command, capture_output=True, text=True)
-    seconds = time.perf_counter() - start
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if done.returncode != 0:
-        raise RuntimeError((done.stderr.strip().splitlines() or [f"exit status {done.returncode}"])[-1])
-    files = [p for p in out.rglob("*.exr") if ".whitecap-partial" not in p.parts]
-    cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
-    return _Run(seconds, cpu, sum(p.stat().st_size for p in files) / frames)
+    seen: list[tuple[int, float]] = []  # (finished frames, the child's CPU seconds) whenever more are finished
+    with tempfile.TemporaryFile("w+") as errors:
+        start = time.perf_counter()
+        child = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=errors, text=True)
+        process = psutil.Process(child.pid)
+        while child.poll() is None:
+            try:
+                cpu = process.cpu_times()
+            except psutil.Error:  # it has just ended
+                break
+            finished = len(_frame_files(out))
+            if finished > (seen[-1][0] if seen else 0):
+                seen.append((finished, cpu.user + cpu.system))
+            time.sleep(POLL_S)  # a bench watching a child process; the child runs meanwhile
+        seconds = time.perf_counter() - start
+        if child.wait() != 0:
+            errors.seek(0)
+            raise RuntimeError((errors.read().strip().splitlines() or [f"exit status {child.returncode}"])[-1])
+    files = _frame_files(out)
+    stamps = sorted(p.stat().st_mtime_ns for p in files)[skip:]
+    size = sum(p.stat().st_size for p in files) / frames
+    if len(stamps) < 3 or stamps[-1] <= stamps[0]:
+        return _Run(seconds, None, None, size, f"{len(stamps)} frames after the first {skip}")
+    after = [(n, c) for n, c in seen if n >= skip]
+    cpu_ms = (1e3 * (after[-1][1] - after[0][1]) / (after[-1][0] - after[0][0])
+              if len(after) >= 2 and after[-1][0] > after[0][0] else None)
+    return _Run(seconds, (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9), cpu_ms, size)
+
+
+def _frame_files(out: Path) -> list[Path]:
+    """The frames' files renamed into place (partial files live in a folder below)."""
+    return list(out.glob("*.exr"))
 
 
 def disk_bound(bytes_per_frame: float | None, device: str, files: int = DISK_FILES) -> Throughput:

@@ -2,8 +2,8 @@
 
 Blender bakes the ocean modifier's cache (disp, normal and foam RGBA, half-float ZIP EXR) on a job
 thread. The bake runs in a child process (bpy is large and owns process-wide state), and the rate is
-taken from the files' modification times, so Blender's start-up and its first frame cancel just as
-the marginal rate of whitecap's own bake does. The grid of Blender's ocean is resolution² samples,
+taken from the files' modification times, so Blender's start-up and its first frame are left out, as
+they are from whitecap's own bake. The grid of Blender's ocean is resolution² samples,
 so 512² itself cannot be asked for: the bench bakes the grids on either side, 22² = 484 and 23² = 529.
 """
 

@@ -78,8 +78,8 @@ def throughput_table(rows: list[Throughput], details: bool = True) -> Table:
 
 
 THROUGHPUT_NOTES = (  # (first word of the rows it speaks of, note)
-    ("bake", "bake: `whitecap bake` as a user runs it, in a child process: the marginal rate of two bake lengths "
-             "(start-up excluded), and the child's CPU per frame the same way."),
+    ("bake", "bake: `whitecap bake` as a user runs it, in a child process, watched after its first frames (start-up "
+             "excluded): frames/s from the files' write times, CPU per frame from the child's CPU time as they appear."),
     ("disk", "disk: write + fsync of files the size of the uncompressed bake's, one after another, no EXR: the "
              "disk's own bound for that bake."),
     ("stream", "stream: frames each subscriber process received (the slowest one), asking for 60 Hz, on one "
