@@ -60,7 +60,8 @@ def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, si
         return Throughput(what, device, None, f"failed: {one_line(error)}")
     if run.fps is None:
         return Throughput(what, device, None, f"too few frames seen: {run.detail}", bytes_per_frame=run.bytes_per_frame)
-    cpu = "" if run.cpu_ms is None else f", {ms(run.cpu_ms)} ms of CPU per frame"
+    cpu = "" if run.cpu_ms is None else (f", {ms(run.cpu_ms)} ms of CPU per frame ({run.cpu_ms * run.fps / 1e3:.2f} "
+                                         f"of {len(os.sched_getaffinity(0))} cores busy)")
     return Throughput(what, device, run.fps,
                       f"`whitecap bake` in a child process, {WATCHED * frames} frames, watched after its first "
                       f"{frames}: {1e3 / run.fps:.1f} ms/frame{cpu}, {run.bytes_per_frame / 1e6:.2f} MB per frame; "
