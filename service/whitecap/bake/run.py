@@ -15,6 +15,7 @@ from whitecap.bake.files import (BakeError, FolderLock, clear_partials, prepare_
 from whitecap.bake.layout import frame_paths
 from whitecap.bake.manifest import MANIFEST, FrameRecord, Manifest
 from whitecap.bake.options import BakeJob, BakeOptions, differences
+from whitecap.bake.stages import NO_CLOCK, StageClock
 from whitecap.config import OceanConfig
 
 SAVE_EVERY_S = 0.5  # a killed bake re-bakes at most this much work that it had already finished
@@ -66,7 +67,7 @@ def bake(
         todo = _todo(manifest, folder, options, resume is not False)
         kept = options.frames - len(todo)
         manifest.save(folder)
-        with _progress(options.frames, kept, progress) as bar, _saver(manifest, folder) as record:
+        with _progress(options.frames, kept, progress) as bar, manifest_saver(manifest, folder) as record:
             def done(r: FrameRecord, device_label: str) -> None:
                 manifest.add_device(device_label)
                 record(r)
@@ -170,7 +171,8 @@ def _progress(total: int, initial: int, enabled: bool) -> Iterator[tqdm]:
 
 
 @contextmanager
-def _saver(manifest: Manifest, folder: Path) -> Iterator[Callable[[FrameRecord], None]]:
+def manifest_saver(manifest: Manifest, folder: Path,
+                   clock: StageClock = NO_CLOCK) -> Iterator[Callable[[FrameRecord], None]]:
     """record(r) adds a finished frame; the manifest is saved at most every SAVE_EVERY_S and at the end,
     also when the bake stops on an error, so every frame it lists is whole on disk."""
     last = time.monotonic()
@@ -179,7 +181,8 @@ def _saver(manifest: Manifest, folder: Path) -> Iterator[Callable[[FrameRecord],
         nonlocal last
         manifest.records[r.index] = r
         if time.monotonic() - last >= SAVE_EVERY_S:
-            manifest.save(folder)
+            with clock("manifest"):
+                manifest.save(folder)
             last = time.monotonic()
 
     try:

@@ -31,7 +31,7 @@ class BakeProfile:
 def profile_bake(config: OceanConfig, device: str, compression: str, quick: bool, size: int = 512) -> BakeProfile:
     from whitecap.bake.manifest import Manifest
     from whitecap.bake.options import BakeJob, BakeOptions
-    from whitecap.bake.run import SAVE_EVERY_S
+    from whitecap.bake.run import manifest_saver
     from whitecap.bake.stages import StageClock
     from whitecap.bake.worker import FrameBaker
     from whitecap.bench.bake import FPS, bake_config
@@ -47,13 +47,10 @@ def profile_bake(config: OceanConfig, device: str, compression: str, quick: bool
                 list(baker.bake_many(range(FIRST - WARMUP, FIRST)))
                 host_half = _host_half_ms(baker, FIRST)
                 clock.seconds.clear()
-                start, start_cpu, saved = time.perf_counter(), time.process_time(), time.monotonic()
-                for record in baker.bake_many(range(FIRST, FIRST + frames)):
-                    manifest.records[record.index] = record
-                    if time.monotonic() - saved >= SAVE_EVERY_S:
-                        with clock("manifest"):
-                            manifest.save(Path(folder))
-                        saved = time.monotonic()
+                start, start_cpu = time.perf_counter(), time.process_time()
+                with manifest_saver(manifest, Path(folder), clock) as record:
+                    for r in baker.bake_many(range(FIRST, FIRST + frames)):
+                        record(r)
                 wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
             finally:
                 baker.close()
