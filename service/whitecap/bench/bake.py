@@ -151,18 +151,22 @@ def _find(rows: list[Throughput] | tuple[Throughput, ...], what: str) -> Through
     return next((r for r in rows if r.what.startswith(what) and r.fps is not None), None)
 
 
+def _ratio(name: str, part: float | None, whole: float | None, limit: float, at_least: bool, unit: str) -> Target:
+    """part / whole held to ≥ limit (at_least) or ≤ limit; "-" where either is not measured."""
+    bound = f"{'≥' if at_least else '≤'} {limit}×"
+    if not (part and whole):
+        return Target(name, "-", bound, None)
+    ratio = part / whole
+    return Target(name, f"{ratio:.2f}× ({ms(part)} / {ms(whole)} {unit})", bound,
+                  ratio >= limit if at_least else ratio <= limit)
+
+
 def _share(name: str, part: Throughput | None, whole: Throughput | None, limit: float) -> Target:
-    if not (part and whole and part.fps and whole.fps):
-        return Target(name, "-", f"≥ {limit}×", None)
-    ratio = part.fps / whole.fps
-    return Target(name, f"{ratio:.2f}× ({part.fps:.1f} / {whole.fps:.1f} fps)", f"≥ {limit}×", ratio >= limit)
+    return _ratio(name, part and part.fps, whole and whole.fps, limit, True, "fps")
 
 
 def _cpu_share(name: str, bake: Throughput | None, blender: Throughput | None, limit: float) -> Target:
-    if not (bake and blender and bake.cpu_ms and blender.cpu_ms):
-        return Target(name, "-", f"≤ {limit}×", None)
-    ratio = bake.cpu_ms / blender.cpu_ms
-    return Target(name, f"{ratio:.2f}× ({ms(bake.cpu_ms)} / {ms(blender.cpu_ms)} ms)", f"≤ {limit}×", ratio <= limit)
+    return _ratio(name, bake and bake.cpu_ms, blender and blender.cpu_ms, limit, False, "ms")
 
 
 def bake_targets(rows: tuple[Throughput, ...], device: str) -> list[Target]:
