@@ -11,6 +11,7 @@ class OutputSpec:
     name: str
     components: int  # floats per sample: (N, N) or (N, N, components)
     meaning: str
+    first_cascade_only: bool = False  # the whole surface's, in cascade 0's tile alone (the others' are zeros)
 
     @property
     def bit(self) -> int:
@@ -35,12 +36,18 @@ SPECS = (
     OutputSpec("displacement", 3, "(chop Dx, chop Dy, h), m"),
     OutputSpec("normal", 3, "unit normal of the displaced surface, z up"),
     OutputSpec("jacobian", 1, "Jacobian of the horizontal displacement (this cascade's)"),
-    OutputSpec("foam", 1, "whitecap coverage in [0, 1] of the whole surface (cascade 0's tile; others 0)"),
+    OutputSpec("foam", 1, "whitecap coverage in [0, 1] of the whole surface (cascade 0's tile; others 0)", True),
 )
 OUTPUTS = tuple(spec.name for spec in SPECS)
 CHANNELS = {spec.name: spec.components for spec in SPECS}
 OUTPUT_BITS = {spec.name: spec.bit for spec in SPECS}
 EXR_CHANNELS = {spec.name: spec.exr_channels for spec in SPECS}
+FIRST_CASCADE_ONLY = frozenset(spec.name for spec in SPECS if spec.first_cascade_only)
+
+
+def cascade_outputs(outputs: tuple[str, ...], cascade: int) -> tuple[str, ...]:
+    """Those of the outputs that cascade holds: all in cascade 0, none of the first cascade's alone elsewhere."""
+    return outputs if cascade == 0 else tuple(name for name in outputs if name not in FIRST_CASCADE_ONLY)
 
 
 def kernel_defines() -> dict[str, int]:
@@ -51,7 +58,7 @@ def kernel_defines() -> dict[str, int]:
 def published() -> list[dict[str, object]]:
     """The outputs as /v1/info and the stream's hello give them to clients."""
     return [{"name": s.name, "components": s.components, "code": s.code, "bit": s.bit, "meaning": s.meaning,
-             "exr_channels": list(s.exr_channels)} for s in SPECS]
+             "exr_channels": list(s.exr_channels), "first_cascade_only": s.first_cascade_only} for s in SPECS]
 
 
 # The wire (clients/PROTOCOL.md, clients/SHM.md): magic, codes and layouts, little-endian, each layout a

@@ -7,6 +7,7 @@ import json
 import shutil
 import time
 from pathlib import Path
+from urllib.parse import parse_qs, urlsplit
 
 import httpx
 import numpy as np
@@ -28,6 +29,13 @@ VIEWS = {  # name: (x, y, z, yaw, pitch)
 class Viewer:
     def __init__(self, page, errors: list[str]) -> None:
         self.page, self.errors = page, errors
+        self.tiles: list[tuple[str, int]] = []  # (channel, cascade) of each tile the page asked for
+        page.on("request", self._note_tile)
+
+    def _note_tile(self, request) -> None:
+        url = urlsplit(request.url)
+        if url.path.startswith("/v1/tiles/"):
+            self.tiles.append((url.path.rsplit("/", 1)[1], int(parse_qs(url.query)["cascade"][0])))
 
     def state(self) -> dict:
         return self.page.evaluate("window.whitecap.state")
@@ -51,8 +59,9 @@ def open_viewer(browser, url: str, viewport: dict) -> Viewer:
     errors: list[str] = []
     page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
     page.on("pageerror", lambda e: errors.append(str(e)))
+    viewer = Viewer(page, errors)
     page.goto(url)
-    return Viewer(page, errors)
+    return viewer
 
 
 @pytest.fixture(scope="module")
@@ -104,6 +113,12 @@ def test_pictures_show_sky_over_water_without_holes_and_move_with_time(viewer, p
     assert np.median(water[:, 2] - water[:, 0]) > 4.0, "the water below the horizon is blue"
     changed = np.abs(first[int(row) + 12:].astype(float) - later[int(row) + 12:].astype(float)).mean()
     assert changed > 0.5, "the sea must move between t = 20 s and t = 23 s"
+
+
+def test_the_viewer_asks_for_the_foam_of_cascade_0_alone(viewer, pictures):
+    """Foam is the whole surface's, in cascade 0's tile (the service's outputs say so)."""
+    asked = {channel: {cascade for named, cascade in viewer.tiles if named == channel} for channel, _ in viewer.tiles}
+    assert asked == {"displacement": {0, 1, 2}, "normal": {0, 1, 2}, "foam": {0}}
 
 
 def test_the_live_stream_feeds_the_viewer_and_high_altitude_drops_cascades(browser, viewer_service):

@@ -117,6 +117,7 @@ def _rejected(url: str, message: str | bytes) -> tuple[int, dict]:
     ('{"type": "subscribe", "channels": ["height"], "rate": "30"}', 4422, "message.rate"),
     ('{"type": "subscribe", "channels": ["height"], "lod": true}', 4422, "message.lod"),
     ('{"type": "subscribe", "channels": ["height"], "cascades": [5]}', 4422, "message.cascades"),
+    ('{"type": "subscribe", "channels": ["foam"], "cascades": [1]}', 4422, "message.cascades"),
     ('{"type": "subscribe", "channels": ["height"], "lod": 9}', 4422, "message.lod"),
     ('{"type": "subscribe", "channels": ["height"], "volume": 3}', 4422, "message.volume"),
     ('{"type": "hello"}', 4422, "message.type"),

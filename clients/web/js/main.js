@@ -115,7 +115,7 @@ class App {
   async fetchFixed() {
     const t = this.fixedT;
     const missing = this.shown.filter((c) => !this.water.complete(c) || this.water.tiles[c].t !== t);
-    const request = Promise.all(missing.flatMap((c) => DRAWN_CHANNELS.map((name) => this.service.tile(name, c, t, this.water.configId))));
+    const request = Promise.all(missing.flatMap((c) => this.water.channels[c].map((name) => this.service.tile(name, c, t, this.water.configId))));
     this.pending = request;
     const answers = await request.catch((error) => this.fail(error.message));
     if (this.pending !== request || !answers) return;

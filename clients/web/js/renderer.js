@@ -8,13 +8,13 @@ import { skyMap, skyZenith, sunDirection, sunIrradiance } from './sky.js';
 import { floats, slopeMoments } from './tiles.js';
 import { tilingOrigin } from './tiling.js';
 
-// Texture arrays (one layer per cascade, every mip level) and what each holds of a tile. Float32 where it
-// filters (OES_texture_float_linear): software GL samples it much faster than float16, which it converts
-// at every read.
+// Texture arrays (one layer per cascade, every mip level; foam, the whole surface's, cascade 0's alone) and
+// what each holds of a tile. Float32 where it filters (OES_texture_float_linear): software GL samples it
+// much faster than float16, which it converts at every read.
 const TEXTURES = {
   displacement: { internal: ['RGB32F', 'RGB16F'], format: 'RGB', components: 3, texels: floats },
   moments: { internal: ['RGBA32F', 'RGBA16F'], format: 'RGBA', components: 4, texels: slopeMoments },
-  foam: { internal: ['R32F', 'R16F'], format: 'RED', components: 1, texels: floats },
+  foam: { internal: ['R32F', 'R16F'], format: 'RED', components: 1, texels: floats, layers: 1 },
 };
 const TEXTURE_OF = { displacement: 'displacement', normal: 'moments', foam: 'foam' };  // tile channel: texture
 const UNITS = { uSky: 0, uDisplacement: 1, uMoments: 2, uFoam: 3 };
@@ -85,11 +85,11 @@ export class Renderer {
   allocate(size, layers) {
     if (size === this.size && layers === this.layers) return;
     const gl = this.gl;
-    for (const [name, { internal }] of Object.entries(TEXTURES)) {
+    for (const [name, { internal, layers: own }] of Object.entries(TEXTURES)) {
       if (this.textures[name]) gl.deleteTexture(this.textures[name]);
       const texture = gl.createTexture();
       gl.bindTexture(gl.TEXTURE_2D_ARRAY, texture);
-      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, levelCount(size), gl[internal[this.linearFloat ? 0 : 1]], size, size, layers);
+      gl.texStorage3D(gl.TEXTURE_2D_ARRAY, levelCount(size), gl[internal[this.linearFloat ? 0 : 1]], size, size, own ?? layers);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MIN_FILTER, gl.LINEAR_MIPMAP_LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_MAG_FILTER, gl.LINEAR);
       gl.texParameteri(gl.TEXTURE_2D_ARRAY, gl.TEXTURE_WRAP_S, gl.REPEAT);

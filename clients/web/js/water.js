@@ -7,10 +7,18 @@ import { tilingOrigin, tilingReads } from './tiling.js';
 
 export const DRAWN_CHANNELS = ['displacement', 'normal', 'foam'];
 
+// The drawn channels cascade c holds: the service's outputs that are the whole surface's (foam) only
+// cascade 0's tile carries.
+export function channelsOf(outputs, c) {
+  const firstOnly = new Set(outputs.filter((o) => o.first_cascade_only).map((o) => o.name));
+  return DRAWN_CHANNELS.filter((name) => c === 0 || !firstOnly.has(name));
+}
+
 export class Water {
   constructor(info) {
     this.cascades = info.cascades;  // [{index, patch, size, band}]
     this.patches = info.cascades.map((c) => c.patch);
+    this.channels = info.cascades.map((c) => channelsOf(info.outputs, c.index));  // by cascade
     this.size = info.cascades[0].size;
     this.hs = info.report.hs_grid;
     const sea = info.config.sea;
@@ -37,7 +45,7 @@ export class Water {
   }
 
   complete(cascade) {
-    return DRAWN_CHANNELS.every((name) => this.tiles[cascade][name]);
+    return this.channels[cascade].every((name) => this.tiles[cascade][name]);
   }
 
   // The renderer's view of the cascades in `shown` at the eye's world position.

@@ -8,7 +8,8 @@ import numpy as np
 import whitecap_client
 
 from whitecap.errors import WhitecapError
-from whitecap.render.scene import CHANNELS, CascadeTiles, Scene, wind_for
+from whitecap.render.scene import CHANNELS, Scene, cascade_tiles, wind_for
+from whitecap.schema import cascade_outputs
 
 TIMEOUT = 60.0
 
@@ -20,8 +21,9 @@ def scene_from_service(url: str, t: float | None) -> Scene:
             info = client.info()
             if t is None:
                 t = float(client.clock()["t"])
-            cascades = tuple(CascadeTiles(float(cascade["patch"]), **{
-                name: _tile(client, name, cascade["index"], t) for name in CHANNELS}) for cascade in info["cascades"])
+            cascades = tuple(cascade_tiles(cascade["patch"], {  # foam: cascade 0's, the whole surface's
+                name: _tile(client, name, cascade["index"], t) for name in cascade_outputs(CHANNELS, cascade["index"])})
+                for cascade in info["cascades"])
     except httpx.TransportError as error:
         raise WhitecapError("service", f"cannot reach the service at {base}: {_reason(error)}") from None
     except whitecap_client.WhitecapError as error:
@@ -49,4 +51,4 @@ def _reason(error: Exception) -> str:
 
 
 def _tile(client: whitecap_client.Client, channel: str, cascade: int, t: float) -> np.ndarray:
-    return client.tile(channel, t=t, dtype="f32", cascade=cascade).array.astype(float)
+    return client.tile(channel, t=t, dtype="f32", cascade=cascade).array

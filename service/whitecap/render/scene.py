@@ -2,6 +2,7 @@
 Built in-process from an Ocean, or from a running service's tiles."""
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -90,11 +91,17 @@ def wind_for(wind_speed: float | None, hs: float) -> float:
     return math.sqrt(max(hs, 0.0) / PM_HS_PER_U2)
 
 
+def cascade_tiles(patch: float, arrays: Mapping[str, np.ndarray]) -> CascadeTiles:
+    """A cascade's tiles as float64; the foam of a cascade past the first, which the whole surface's foam
+    leaves at zero, need not be given."""
+    normal = np.asarray(arrays["normal"], float)
+    foam = np.asarray(arrays["foam"], float) if "foam" in arrays else np.zeros(normal.shape[:2])
+    return CascadeTiles(float(patch), np.asarray(arrays["displacement"], float), normal, foam)
+
+
 def scene_from_ocean(ocean: Ocean, t: float) -> Scene:
-    frame = ocean.frame(t, CHANNELS)
-    cascades = tuple(CascadeTiles(frame.patches[c], np.asarray(f["displacement"], float),
-                                  np.asarray(f["normal"], float), np.asarray(f["foam"], float))
-                     for c, f in frame.fields.items())
+    frame = ocean.frame(t, CHANNELS)  # foam too for every cascade: one launch sequence, the others' zeros
+    cascades = tuple(cascade_tiles(frame.patches[c], f) for c, f in frame.fields.items())
     sea = ocean.sea
     hs = ocean.report().hs_grid
     return Scene(float(t), cascades, wind_for(sea.wind_speed_u10, hs), float(sea.wind_direction), sea.depth, hs)

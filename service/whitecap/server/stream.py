@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from whitecap.ocean import Frame
 from whitecap.schema import (CHANNELS, STREAM_ALIGN, STREAM_DTYPES, STREAM_ENTRY, STREAM_HEADER, STREAM_MAGIC,
-                             struct_format)
+                             cascade_outputs, struct_format)
 from whitecap.server.tiles import NUMPY, Region, cut
 from whitecap.settings import OUTPUTS, Output
 
@@ -59,7 +59,14 @@ class View:
     dtype: str
 
     @property
+    def entries(self) -> tuple[tuple[int, str], ...]:
+        """(cascade, channel) of each array a message holds: the foam of the whole surface in cascade 0's alone."""
+        return tuple((c, name) for c in self.cascades for name in cascade_outputs(self.channels, c))
+
+    @property
     def demand(self) -> dict[int, frozenset[str]]:
+        """Every cascade the same outputs, so that they share one launch sequence (the engine's foam of the
+        others is zeros it writes, cheaper than a second sequence)."""
         return {c: frozenset(self.channels) for c in self.cascades}
 
 
@@ -70,7 +77,7 @@ def _samples(array: np.ndarray, name: str, view: View) -> np.ndarray:
 
 
 def encode_frame(frame: Frame, view: View) -> bytes:
-    arrays = [(c, name, _samples(frame.fields[c][name], name, view)) for c in view.cascades for name in view.channels]
+    arrays = [(c, name, _samples(frame.fields[c][name], name, view)) for c, name in view.entries]
     header_bytes = FRAME_HEADER.size + ENTRY.size * len(arrays)
     parts, entries, at = [], [], header_bytes
     for cascade, name, array in arrays:

@@ -36,7 +36,11 @@ def _view(service: Service, text: str | None) -> tuple[View, float]:
                                             f"got {subscription.rate}")
     if (1 << subscription.lod) > service.sim.size:
         raise WhitecapError("message.lod", f"2^lod must not exceed N = {service.sim.size}, got {subscription.lod}")
-    return View(subscription.channels, cascades, subscription.lod, subscription.dtype), subscription.rate
+    view = View(subscription.channels, cascades, subscription.lod, subscription.dtype)
+    if not view.entries:
+        raise WhitecapError("message.cascades", f"{', '.join(view.channels)}: the whole surface's, in cascade 0 alone; "
+                                                f"got cascades {list(cascades)}")
+    return view, subscription.rate
 
 
 def _hello(service: Service) -> dict:
