@@ -9,7 +9,7 @@ import pytest
 
 from service_attacks import frames_within, next_frame, serving, subscribed, wait_until
 
-pytestmark = pytest.mark.stress
+pytestmark = [pytest.mark.stress, pytest.mark.alone]  # a rate measured: not beside another test
 RATE = 30.0
 SECONDS = 4.0
 CLIENTS = 4
