@@ -2,11 +2,9 @@
 internal bug is a logged 500, never a client's 4xx."""
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
-from service_process import READY_SECONDS, SEA, ServiceProcess, free_port
+from service_process import READY_SECONDS, SEA, ServiceProcess
 from websockets.sync.client import connect
 
 NO_OPENCL = "sys.modules['pyopencl'] = None  # any import of pyopencl now raises ImportError"
@@ -15,22 +13,11 @@ BROKEN_QUERY = ("import whitecap.server.query as query\n"
                 "query.answer = broken")
 
 
-def serve(folder: Path, prelude: str, *args: str) -> ServiceProcess:
-    """`whitecap serve --backend reference ARGS` in a child that runs `prelude` first."""
-    folder.mkdir(parents=True, exist_ok=True)
-    port, log = free_port(), folder / "serve.log"
+def serve(folder: Path, prelude: str) -> ServiceProcess:
+    """`whitecap serve --backend reference` in a child that runs `prelude` first."""
     code = f"import sys\n{prelude}\nfrom whitecap.cli import main\nsys.exit(main(sys.argv[1:]))"
-    command = [sys.executable, "-c", code, "serve", "--backend", "reference", "--host", "127.0.0.1",
-               "--port", str(port), "--log-level", "warning", "--size", "16", *SEA, *args]
-    with log.open("wb") as out:
-        process = subprocess.Popen(command, stdout=out, stderr=subprocess.STDOUT)
-    service = ServiceProcess(process, port, log, tuple(command))
-    try:
-        service.wait_ready(READY_SECONDS)
-    except RuntimeError:
-        service.stop()
-        raise
-    return service
+    return ServiceProcess.launch(folder, "--backend", "reference", "--size", "16", *SEA, entry=("-c", code),
+                                 ready_seconds=READY_SECONDS)
 
 
 def test_a_reference_service_never_imports_opencl(tmp_path):

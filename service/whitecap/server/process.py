@@ -41,14 +41,14 @@ class ServiceProcess:
         return self.log.read_text(errors="replace") if self.log.exists() else ""
 
     @classmethod
-    def launch(cls, folder: Path, *args: str, ready_seconds: float = READY_SECONDS,
-               port: int | None = None) -> "ServiceProcess":
+    def launch(cls, folder: Path, *args: str, ready_seconds: float = READY_SECONDS, port: int | None = None,
+               entry: tuple[str, ...] = ("-m", "whitecap.cli")) -> "ServiceProcess":
         """Start `whitecap serve ARGS` on a free port (or the one given), logging to folder/serve.log, and
-        wait until ready."""
+        wait until ready. entry: how the child's Python reaches whitecap's command line."""
         folder.mkdir(parents=True, exist_ok=True)
         port = free_port() if port is None else port
         log = folder / "serve.log"
-        command = [sys.executable, "-m", "whitecap.cli", "serve", "--host", HOST, "--port", str(port),
+        command = [sys.executable, *entry, "serve", "--host", HOST, "--port", str(port),
                    "--log-level", "warning", *args]
         with log.open("wb") as out:
             process = subprocess.Popen(command, stdout=out, stderr=subprocess.STDOUT, env=dict(os.environ))
