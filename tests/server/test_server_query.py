@@ -1,5 +1,7 @@
 """Point queries invert the choppy displacement and agree with the tiles, all cascades summed."""
 
+import json
+
 import numpy as np
 
 from whitecap.config import load_config
@@ -56,3 +58,12 @@ def test_ten_thousand_points_now(shared_service):
     assert answer["count"] == 10_000 and answer["frame"] >= 0 and before - 0.1 <= answer["t"] <= after
     assert answer["height"].shape == (10_000,) and answer["normal"].shape == (10_000, 3)
     assert np.isfinite(answer["height"]).all() and answer["residual"].max() < 1e-3
+
+
+def test_bodies_only_the_json_module_reads_are_read_as_it_reads_them(shared_service):
+    points = [[12.25, -3.5], [401.0, 77.125]]
+    utf16 = json.dumps({"points": points, "t": 2.0}).encode("utf-16")
+    with shared_service.client() as client:
+        plain = client.http.post("/v1/query", json={"points": points, "t": 2.0})
+        wide = client.http.post("/v1/query", content=utf16, headers={"content-type": "application/json"})
+    assert plain.status_code == wide.status_code == 200 and wide.content == plain.content

@@ -5,11 +5,15 @@ x0 + D(x0) = p by Newton steps on the bilinear-sampled fields (falling back to t
 x0 <- p - D(x0) where the surface nearly folds), then report h, D and the normal at x0.
 """
 
+import json
+from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
-from typing import Annotated
+from typing import Annotated, Any
 
 import numpy as np
 import orjson
+from fastapi import Request, Response
+from fastapi.routing import APIRoute
 from pydantic import BaseModel, ConfigDict, Field, Strict
 
 from whitecap.ocean import Frame
@@ -30,6 +34,33 @@ class QueryBody(BaseModel):
     points: list[tuple[Coordinate, Coordinate]] = Field(min_length=1, description="world (x, y), m")
 
 
+class _QuickJsonRequest(Request):
+    """A request whose JSON body orjson reads (the json module took a 1 000-point query's half
+    millisecond). What orjson refuses (NaN, Infinity, integers past 64 bits, UTF-16, malformed JSON) the
+    json module reads, or refuses, as before: the same values, the same errors."""
+
+    async def json(self) -> Any:
+        if not hasattr(self, "_json"):
+            body = await self.body()
+            try:
+                self._json = orjson.loads(body)
+            except orjson.JSONDecodeError:
+                self._json = json.loads(body)
+        return self._json
+
+
+class QueryRoute(APIRoute):
+    """The query's route: FastAPI's parsing and validation of the body, its JSON read by orjson."""
+
+    def get_route_handler(self) -> Callable[[Request], Awaitable[Response]]:
+        handler = super().get_route_handler()
+
+        async def quick_json(request: Request) -> Response:
+            return await handler(_QuickJsonRequest(request.scope, request.receive))
+
+        return quick_json
+
+
 @dataclass(frozen=True)
 class Surface:
     """Per-cascade displacement (dx, dy, h) and normal tiles with their patch sides. Only the texels
@@ -46,67 +77,72 @@ class Surface:
         normal = tuple(frame.fields[c]["normal"] for c in cascades)
         return cls(displacement, normal, tuple(frame.patches[c] for c in cascades))
 
-    def horizontal(self, x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(dx, dy, h) at the points, and their slopes along x and along y, all cascades summed: the
-        exact derivatives of the bilinear interpolant that the inversion solves."""
-        cells = _Cells(self.displacement, self.patches, x, y)
-        return cells.value().sum(axis=0), cells.along_x().sum(axis=0), cells.along_y().sum(axis=0)
+    def horizontal(self, x: np.ndarray, y: np.ndarray) -> "_Cells":
+        """The displacement tiles' cells around the points (all cascades, summed by the caller)."""
+        return _Cells(self.displacement, self.patches, x, y)
 
 
 class _Cells:
     """The four texels around each point in every cascade's periodic (N, N, C) tile of side `patch`,
-    in float64, and the bilinear interpolant there, per cascade: (cascades, points, components).
-    The cascades share N, so all but the gathers (by flat index: quicker than fancy indexing) work
-    on every cascade at once."""
+    in float64, and the bilinear interpolant there, per cascade and component: (cascades, C, points),
+    points innermost, so that every operation runs along contiguous points. The cascades share N, so
+    all but the gathers (by flat index: quicker than fancy indexing) work on every cascade at once."""
 
     def __init__(self, tiles: tuple[np.ndarray, ...], patches: tuple[float, ...], x: np.ndarray, y: np.ndarray) -> None:
-        n = tiles[0].shape[0]
+        n, components = tiles[0].shape[0], tiles[0].shape[2]
+        wrap = n - 1  # N is a power of two: i & wrap is i % N for the texel indices, never negative
         patch = np.asarray(patches)[:, None]
         scale = n / patch
-        self.scale = scale[..., None]
+        self.scale = scale[:, None]
         u, v = np.mod(x, patch) * scale, np.mod(y, patch) * scale
         cu, cv = np.floor(u), np.floor(v)
-        i0, j0 = cu.astype(np.intp) % n, cv.astype(np.intp) % n
-        self.fu, self.fv = (u - cu)[..., None], (v - cv)[..., None]
-        i1, row0, row1 = (i0 + 1) % n, j0 * n, (j0 + 1) % n * n
+        i0, j0 = cu.astype(np.intp) & wrap, cv.astype(np.intp) & wrap
+        self.fv = (v - cv)[:, None]
+        fu = (u - cu)[:, None]
+        i1, row0, row1 = (i0 + 1) & wrap, j0 * n, ((j0 + 1) & wrap) * n
         corners = np.stack([row0 + i0, row0 + i1, row1 + i0, row1 + i1], axis=1)  # (cascades, 4, points)
-        texels = np.stack([tile.reshape(n * n, -1).take(at.ravel(), axis=0)  # reshape: a view, tiles are C-contiguous
-                           for tile, at in zip(tiles, corners)]).astype(np.float64)
-        self.t00, self.t01, self.t10, self.t11 = texels.reshape(len(tiles), 4, len(x), -1).transpose(1, 0, 2, 3)
-        self.top = self.t00 + (self.t01 - self.t00) * self.fu
-        self.bottom = self.t10 + (self.t11 - self.t10) * self.fu
+        texels = np.empty((len(tiles), components, 4, len(x)))
+        for into, tile, at in zip(texels, tiles, corners):  # reshape: a view, tiles are C-contiguous
+            into[...] = tile.reshape(n * n, components).take(at, axis=0).transpose(2, 0, 1)
+        t00, t01, t10, t11 = texels.transpose(2, 0, 1, 3)
+        self.across_top, self.across_bottom = t01 - t00, t11 - t10
+        top = t00 + self.across_top * fu
+        self.down = t10 + self.across_bottom * fu - top
+        self.value = top + self.down * self.fv
 
-    def value(self) -> np.ndarray:
-        return self.top + (self.bottom - self.top) * self.fv
+    def along_x(self, components: int) -> np.ndarray:
+        """The interpolant's slope along x of the first `components`, per cascade."""
+        return (self.across_top[:, :components] * (1 - self.fv)
+                + self.across_bottom[:, :components] * self.fv) * self.scale
 
-    def along_x(self) -> np.ndarray:
-        return ((self.t01 - self.t00) * (1 - self.fv) + (self.t11 - self.t10) * self.fv) * self.scale
-
-    def along_y(self) -> np.ndarray:
-        return (self.bottom - self.top) * self.scale
+    def along_y(self, components: int) -> np.ndarray:
+        return self.down[:, :components] * self.scale
 
 
 def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray, ...]:
-    """x0, y0 with x0 + D(x0) = p, D(x0), and the residual |x0 + D(x0) - p| left, m. Each step works on
-    the points not yet within TOLERANCE alone; a point's D is the one its last step read."""
-    x, y, displacement = px.copy(), py.copy(), np.empty((len(px), 3))
+    """x0, y0 with x0 + D(x0) = p, D(x0) (points, 3), and the residual |x0 + D(x0) - p| left, m. Each
+    step works on the points not yet within TOLERANCE alone, with the exact derivatives of the bilinear
+    interpolant it solves, all cascades summed; a point's D is the one its last step read."""
+    x, y, displacement = px.copy(), py.copy(), np.empty((3, len(px)))
     todo = np.arange(len(px))
     for step in range(ITERATIONS + 1):
         tx, ty = x[todo], y[todo]
-        d, along_x, along_y = surface.horizontal(tx, ty)
-        displacement[todo] = d
-        rx, ry = tx + d[:, 0] - px[todo], ty + d[:, 1] - py[todo]
+        cells = surface.horizontal(tx, ty)
+        d = cells.value.sum(axis=0)
+        displacement[:, todo] = d
+        rx, ry = tx + d[0] - px[todo], ty + d[1] - py[todo]
         open_ = np.maximum(np.abs(rx), np.abs(ry)) >= TOLERANCE
         if not open_.any() or step == ITERATIONS:
             break
-        todo, rx, ry, along_x, along_y = todo[open_], rx[open_], ry[open_], along_x[open_], along_y[open_]
-        a, b, c, e = 1.0 + along_x[:, 0], along_y[:, 0], along_x[:, 1], 1.0 + along_y[:, 1]
+        along_x, along_y = cells.along_x(2).sum(axis=0)[:, open_], cells.along_y(2).sum(axis=0)[:, open_]
+        todo, rx, ry = todo[open_], rx[open_], ry[open_]
+        a, b, c, e = 1.0 + along_x[0], along_y[0], along_x[1], 1.0 + along_y[1]
         det = a * e - b * c
         newton = det > MIN_DETERMINANT
         safe = np.where(newton, det, 1.0)
         x[todo] -= np.where(newton, (e * rx - b * ry) / safe, rx)
         y[todo] -= np.where(newton, (a * ry - c * rx) / safe, ry)
-    return x, y, displacement, np.hypot(x + displacement[:, 0] - px, y + displacement[:, 1] - py)
+    return x, y, np.ascontiguousarray(displacement.T), np.hypot(x + displacement[0] - px, y + displacement[1] - py)
 
 
 def answer(frame: Frame, points: list[tuple[float, float]]) -> dict:
@@ -131,7 +167,7 @@ def encode(found: dict) -> bytes:
 
 def _summed_normal(surface: Surface, x: np.ndarray, y: np.ndarray) -> np.ndarray:
     """Slopes add across cascades: n = (-sum sx, -sum sy, 1) normalised, s = -(nx, ny) / nz of each."""
-    n = _Cells(surface.normal, surface.patches, x, y).value()
-    slope = -(n[..., :2] / n[..., 2:3]).sum(axis=0)
-    normal = np.concatenate([-slope, np.ones((len(x), 1))], axis=-1)
+    n = _Cells(surface.normal, surface.patches, x, y).value
+    slope = -(n[:, :2] / n[:, 2:3]).sum(axis=0)
+    normal = np.ascontiguousarray(np.concatenate([-slope, np.ones((1, len(x)))]).T)
     return normal / np.linalg.norm(normal, axis=-1, keepdims=True)

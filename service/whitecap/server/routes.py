@@ -159,7 +159,6 @@ def _tile_headers(service: Service, frame: Frame, channel: str, params: tiles.Ti
     }
 
 
-@router.post("/query", responses={**FRAME, **errors(413)})
 async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
     if len(body.points) > service.limits.max_points:
         raise WhitecapError("body.points", f"at most {service.limits.max_points} points per call "
@@ -168,3 +167,7 @@ async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
     frame = await service.frame(body.t, demand)
     content = await asyncio.to_thread(lambda: query.encode(query.answer(frame, body.points)))
     return Response(content, media_type="application/json")
+
+
+router.add_api_route("/query", point_query, methods=["POST"], responses={**FRAME, **errors(413)},
+                     route_class_override=query.QueryRoute)
