@@ -8,26 +8,10 @@ inline cfloat cmul(cfloat a, cfloat b) { return (cfloat)(a.x * b.x - a.y * b.y, 
 
 inline cfloat cmul_i(cfloat a) { return (cfloat)(-a.y, a.x); }
 
+#include "lanes.h"
+
 /* Complex numbers over WC_LANES (8) vector lanes (one line or wave vector per lane; WC_LANES 1: scalar),
    real and imaginary parts apart, so that every operation is a plain vector operation. */
-#if WC_LANES == 8
-typedef float8 real;
-typedef double8 dreal;
-#define vload_real vload8
-#define vstore_real vstore8
-#define vstore_half_real vstore_half8_rte
-#define vload_dreal vload8
-#define convert_real convert_float8
-#else
-typedef float real;
-typedef double dreal;
-#define vload_real(offset, p) ((p)[offset])
-#define vload_dreal(offset, p) ((p)[offset])
-#define vstore_real(v, offset, p) ((p)[offset] = (v))
-#define vstore_half_real vstore_half_rte
-#define convert_real convert_float
-#endif
-
 typedef struct {
     real re, im;
 } cvec;
@@ -54,21 +38,22 @@ inline cvec cvec_conj(cvec a) { return cvec_of(a.re, -a.im); }
    sin(pi - phi) = sin(phi), cos(pi - phi) = -cos(phi), then Taylor polynomials to r^13 and r^14
    (truncation < 7e-10). Plain arithmetic and selects, so it vectorises where a library sincos does not. */
 inline cvec cvec_exp_i(real phi) {
-    real r = fabs(phi) > 1.5707963267948966f ? (copysign(3.1415927410125732f, phi) - phi) - copysign(8.742278e-8f, phi)
-                                             : phi;
+    real r = fabs_real(phi) > 1.5707963267948966f
+                 ? (copysign_real(3.1415927410125732f, phi) - phi) - copysign_real(8.742278e-8f, phi)
+                 : phi;
     real r2 = r * r;
     real s = r * (1.0f + r2 * (-1.6666667e-1f + r2 * (8.3333333e-3f + r2 * (-1.9841270e-4f + r2 * (2.7557319e-6f
              + r2 * (-2.5052108e-8f + r2 * 1.6059044e-10f))))));
     real c = 1.0f + r2 * (-0.5f + r2 * (4.1666667e-2f + r2 * (-1.3888889e-3f + r2 * (2.4801587e-5f
              + r2 * (-2.7557319e-7f + r2 * (2.0876757e-9f + r2 * -1.1470746e-11f))))));
-    return cvec_of(fabs(phi) > 1.5707963267948966f ? -c : c, s);
+    return cvec_of(fabs_real(phi) > 1.5707963267948966f ? -c : c, s);
 }
 
 /* WC_LANES consecutive stored complex numbers as one cvec. */
 #if WC_LANES == 8
 inline cvec load_lanes(__global const cfloat* from) {
     __global const float* f = (__global const float*)from;
-    float16 a = vload16(0, f);
+    float16 a = wc_load16(0, f);
     return cvec_of(a.even, a.odd);
 }
 #endif

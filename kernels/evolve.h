@@ -12,7 +12,7 @@
 inline dreal reduced_phase(dreal omega, double t) {
     dreal x = omega * t;
     dreal turns = x * 0.15915494309189535;
-    dreal rounded = fabs(turns) < 0x1p52 ? (turns + 0x1.8p52) - 0x1.8p52 : turns;
+    dreal rounded = fabs_real(turns) < 0x1p52 ? (turns + 0x1.8p52) - 0x1.8p52 : turns;
     return x - rounded * 6.283185307179586;
 }
 #pragma OPENCL FP_CONTRACT ON
@@ -30,7 +30,7 @@ typedef struct {
 
 inline multiplier_basis multiplier_basis_at(real kx, real ky) {
     real k2 = kx * kx + ky * ky;
-    real inv_k = k2 > 0.0f ? rsqrt(k2) : 0.0f;
+    real inv_k = k2 > 0.0f ? 1.0f / sqrt_real(k2) : 0.0f; /* rsqrt, as PoCL computes it */
     multiplier_basis b = {{1.0f, kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k, -kx * ky * inv_k}};
     return b;
 }

@@ -19,7 +19,6 @@
 #define WC_EACH_LANE(M) M(0) M(1) M(2) M(3) M(4) M(5) M(6) M(7)
 #define WC_ACROSS(v, l) ((v)[0].s##l, (v)[1].s##l, (v)[2].s##l, (v)[3].s##l, (v)[4].s##l, (v)[5].s##l, (v)[6].s##l, \
                          (v)[7].s##l)
-#define WC_INTERLEAVE (uint16)(0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15)
 
 /* Lane l of x[j] to element (first + l, j) of an N x N complex plane in lane-group blocks,
    out[((j / L) N + first + l) L + j % L], so that lanes of the next pass (consecutive j) are consecutive:
@@ -27,9 +26,9 @@
 inline void store_transposed(__local const cvec* x, __global cfloat* out, int first) {
     for (int j0 = 0; j0 < WC_N; j0 += WC_LANES) {
         ulong8 z[WC_LANES]; /* (re, im) of the lanes of x[j0 + i], each pair as 64 bits */
-        for (int i = 0; i < WC_LANES; ++i) z[i] = as_ulong8(shuffle2(x[j0 + i].re, x[j0 + i].im, WC_INTERLEAVE));
+        for (int i = 0; i < WC_LANES; ++i) z[i] = as_ulong8(wc_interleave(x[j0 + i].re, x[j0 + i].im));
         __global ulong* to = (__global ulong*)(out + ((size_t)(j0 / WC_LANES) * WC_N + first) * WC_LANES);
-#define WC_STORE_LANE(l) vstore8((ulong8)WC_ACROSS(z, l), 0, to + (l) * WC_LANES);
+#define WC_STORE_LANE(l) wc_store8((ulong8)WC_ACROSS(z, l), 0, to + (l) * WC_LANES);
         WC_EACH_LANE(WC_STORE_LANE)
 #undef WC_STORE_LANE
     }
@@ -49,9 +48,9 @@ inline void store_rows(__local const cvec* x, __global float* out, size_t re_at,
         float8 row = (float8)WC_ACROSS(v, l);                                                            \
         size_t i = at + (l) * WC_N;                                                                      \
         if (as_half)                                                                                     \
-            vstore_half8_rte(row, 0, (__global half*)out + i);                                           \
+            wc_store_half8_rte(row, 0, (__global half*)out + i);                                         \
         else                                                                                             \
-            vstore8(row, 0, out + i);                                                                    \
+            wc_store8(row, 0, out + i);                                                                  \
     }
             WC_EACH_LANE(WC_STORE_LANE)
 #undef WC_STORE_LANE

@@ -69,7 +69,7 @@ inline real jacobian_of(tangents t) { return t.tx.x * t.ty.y - t.tx.y * t.ty.x; 
 
 inline vec3 unit_normal(tangents t) {
     vec3 n = vec3_of(t.tx.y * t.ty.z - t.tx.z * t.ty.y, t.tx.z * t.ty.x - t.tx.x * t.ty.z, jacobian_of(t));
-    real inverse_length = 1.0f / sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+    real inverse_length = 1.0f / sqrt_real(n.x * n.x + n.y * n.y + n.z * n.z);
     return vec3_of(n.x * inverse_length, n.y * inverse_length, n.z * inverse_length);
 }
 

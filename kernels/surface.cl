@@ -34,11 +34,11 @@ inline void store3(__global float* out, size_t i, vec3 v, int as_half) {
     float8 tail = (float8)(v.y.s5, v.z.s5, v.x.s6, v.y.s6, v.z.s6, v.x.s7, v.y.s7, v.z.s7);
     size_t at = 3 * i; /* in elements of the output's type */
     if (as_half) {
-        vstore_half16_rte(head, 0, (__global half*)out + at);
-        vstore_half8_rte(tail, 0, (__global half*)out + at + 16);
+        wc_store_half16_rte(head, 0, (__global half*)out + at);
+        wc_store_half8_rte(tail, 0, (__global half*)out + at + 16);
     } else {
-        vstore16(head, 0, out + at);
-        vstore8(tail, 0, out + at + 16);
+        wc_store16(head, 0, out + at);
+        wc_store8(tail, 0, out + at + 16);
     }
 #endif
 }

@@ -28,10 +28,11 @@ LAUNCH_ARGS = {
 def test_kernels_ship_with_the_package_and_include_one_complex_header():
     folder = kernel_dir()
     assert (folder / "complex.h").is_file()
+    assert '#include "lanes.h"' in (folder / "complex.h").read_text()  # the real type, the one root header
     assert {"fft_groups.cl", "fft_lanes.cl", "foam.cl", "surface.cl"} <= set(KERNEL_FILES)
     for name in (*KERNEL_FILES, *(path.name for path in folder.glob("*.h"))):
         text = (folder / name).read_text()
-        assert name == "complex.h" or "#include" in text
+        assert name == "lanes.h" or "#include" in text
         assert "inline cfloat cmul(" not in text or name == "complex.h"  # complex math lives only in the header
 
 
