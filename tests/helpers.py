@@ -1,6 +1,15 @@
-"""Error measures shared by the accuracy tests and the benchmarks' expectations."""
+"""What several test modules share: the error measures of the accuracy tests and the benchmarks'
+expectations, and `whitecap` run as a child process."""
+
+import subprocess
+import sys
 
 import numpy as np
+
+
+def whitecap(*args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    """`whitecap ARGS` in a child Python, its output captured as text."""
+    return subprocess.run([sys.executable, "-m", "whitecap.cli", *args], capture_output=True, text=True, timeout=timeout)
 
 
 def rms_relative(reference: np.ndarray, value: np.ndarray, scale: float) -> float:

@@ -2,12 +2,10 @@ import os
 import subprocess
 import sys
 
+from helpers import whitecap
+
 from whitecap import cli
 from whitecap.settings import OceanSettings
-
-
-def whitecap(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "whitecap.cli", *args], capture_output=True, text=True, timeout=300)
 
 
 def test_info_lists_devices_the_choice_and_the_cache(device):
@@ -52,6 +50,5 @@ def test_a_command_imports_only_its_own_module_and_help_lists_every_command():
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr[-2000:]
     assert done.stdout.splitlines()[-1] == "0 False False"  # info needs neither the web stack nor Dask
-    listed = subprocess.run([sys.executable, "-m", "whitecap.cli", "--help"], capture_output=True, text=True,
-                            timeout=120)
+    listed = whitecap("--help", timeout=120)
     assert listed.returncode == 0 and all(name in listed.stdout for name in cli.COMMANDS)

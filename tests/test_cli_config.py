@@ -1,10 +1,9 @@
 """Flags and --config: one sea flag keeps the rest of the default sea; foam settings are flags too."""
 
 import json
-import subprocess
-import sys
 
 import pytest
+from helpers import whitecap
 
 from whitecap import cli
 from whitecap.config import SEA_DEFAULTS, config_from_args
@@ -78,9 +77,8 @@ def test_a_foam_flag_out_of_range_names_the_nested_field():
 
 def test_a_bake_from_one_wind_flag_runs_and_records_the_default_fetch(tmp_path, device):
     out = tmp_path / "out"
-    done = subprocess.run([sys.executable, "-m", "whitecap.cli", "bake", str(out), "--frames", "2", "--fps", "24",
-                           "--wind-speed", "10", "--size", "16", "--foam-decay", "2", "--device", device, "--quiet"],
-                          capture_output=True, text=True, timeout=300)
+    done = whitecap("bake", str(out), "--frames", "2", "--fps", "24", "--wind-speed", "10", "--size", "16",
+                    "--foam-decay", "2", "--device", device, "--quiet")
     assert done.returncode == 0, done.stderr[-3000:]
     parameters = json.loads((out / "manifest.json").read_text())["parameters"]
     assert (parameters["sea"]["wind_speed"], parameters["sea"]["fetch"]) == (10.0, FETCH)

@@ -5,10 +5,7 @@ import subprocess
 import sys
 
 import pytest
-
-
-def whitecap(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "whitecap.cli", *args], capture_output=True, text=True, timeout=300)
+from helpers import whitecap
 
 
 def one_line(done: subprocess.CompletedProcess) -> str:

@@ -2,19 +2,14 @@
 
 import argparse
 import re
-import subprocess
-import sys
 
 import pytest
+from helpers import whitecap
 
 from whitecap import cli
 from whitecap.settings import FoamSettings
 
 CONFIGURED = ("serve", "bake", "render", "bench", "demo")  # the commands with the sea and ocean flags
-
-
-def whitecap(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "whitecap.cli", *args], capture_output=True, text=True, timeout=120)
 
 
 def options(command: str) -> list[argparse.Action]:

@@ -1,13 +1,11 @@
 """Renderers plug in through the `whitecap.renderers` entry-point group; `whitecap render` writes one
 PNG (whole or not at all) and turns bad input into exit 2 with one line."""
 
-import subprocess
 import sys
-import textwrap
-from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import whitecap
 from PIL import Image
 
 from whitecap.cli import main
@@ -59,10 +57,8 @@ def test_an_unknown_renderer_names_the_ones_there_are(capsys, tmp_path):
 
 def test_whitecap_render_writes_a_png_of_the_asked_size(tmp_path, device):
     out = tmp_path / "sea.png"
-    done = subprocess.run([sys.executable, "-m", "whitecap.cli", "render", "--out", str(out), "--time", "12",
-                           "--camera", "5,7,25", "--look", "30,-15", "--width", "160", "--height", "90",
-                           "--size", "64", "--cascades", "2", "--device", device],
-                          capture_output=True, text=True, timeout=300)
+    done = whitecap("render", "--out", str(out), "--time", "12", "--camera", "5,7,25", "--look", "30,-15",
+                    "--width", "160", "--height", "90", "--size", "64", "--cascades", "2", "--device", device)
     assert done.returncode == 0, done.stderr
     picture = np.asarray(Image.open(out))
     assert picture.shape == (90, 160, 3)

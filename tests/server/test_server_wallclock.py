@@ -1,12 +1,11 @@
 """The wall clock: t = t0 + rate * (UTC now - epoch), the same in every process that shares the epoch,
 with live frames on the --fps grid so that two services send the same bytes for the same frame."""
 
-import subprocess
-import sys
 import time
 
 import pytest
 from frames import frame_t, raw_frames
+from helpers import whitecap
 from whitecap_client import Stream
 
 from whitecap.limits import T_MAX
@@ -78,8 +77,7 @@ def test_an_epoch_is_unix_seconds_or_iso_8601_utc():
     (("--clock", "wall", "--epoch", "2026-01-01T00:00:00Z", "--follow", "http://127.0.0.1:9"), "clock"),
 ])
 def test_a_bad_clock_flag_is_one_line_and_exit_code_2(flags, field):
-    done = subprocess.run([sys.executable, "-m", "whitecap.cli", "serve", "--port", "0", *flags],
-                          capture_output=True, text=True, timeout=60)
+    done = whitecap("serve", "--port", "0", *flags, timeout=60)
     assert done.returncode == 2, done.stderr
     lines = done.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"whitecap: error: {field}"), done.stderr
