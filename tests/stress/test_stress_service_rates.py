@@ -11,7 +11,7 @@ from whitecap.server.stream import MIN_RATE
 
 from service_attacks import frames_within, next_frame, serving, subscribed
 
-pytestmark = pytest.mark.stress
+pytestmark = [pytest.mark.stress, pytest.mark.alone]  # rates measured: not beside another test
 SIZE = ("--size", "32")
 
 
