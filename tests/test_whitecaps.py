@@ -9,6 +9,7 @@ import pytest
 from whitecap.ocean import Ocean
 from whitecap.plan import build_plan, implied_wind
 from whitecap.sea import SeaState
+from whitecap.sea.constants import GRAVITY
 from whitecap.settings import FoamSettings, OceanSettings
 from whitecap.whitecaps import NO_FOAM, StrainStatistics, calibrated_threshold, expected_coverage, monahan_coverage
 
@@ -65,7 +66,7 @@ def test_the_default_sea_shows_some_foam(device):
 def test_a_sea_without_wind_foams_as_its_implied_wind_says(device):
     sea = SeaState(spectrum="pierson-moskowitz", hs=2.0, tp=8.0)
     u10 = implied_wind(sea)
-    assert u10 == pytest.approx(0.855 * 9.81 / (2 * math.pi / 8.0))
+    assert u10 == pytest.approx(0.855 * GRAVITY / (2 * math.pi / 8.0))
     assert 0.5 <= coverage(Ocean(sea, size=128, device=device)) / monahan_coverage(u10) <= 2.0
 
 

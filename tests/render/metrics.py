@@ -16,11 +16,12 @@ import math
 
 import numpy as np
 
-LUMA = np.array([0.2126, 0.7152, 0.0722])
+from whitecap.render.lighting import LUMA
+from whitecap.sea.constants import GRAVITY
+
 REFERENCE_WIDTH = 1280
 BAND = 12
 BAND_HEIGHT = 270  # the picture height BAND is given for
-GRAVITY = 9.81
 FLICKER_BAND = (15.0, 40.0)  # m from the eye
 
 

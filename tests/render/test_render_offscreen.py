@@ -4,11 +4,11 @@ origin."""
 
 import dataclasses
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
+from metrics import luminance
+from pictures import keep
 
 from whitecap import Ocean, SeaState
 from whitecap.render import Camera, Sun, View
@@ -16,25 +16,12 @@ from whitecap.render.lighting import mean_fresnel, roughness_floor
 from whitecap.render.numpy_renderer import NumpyRenderer
 from whitecap.render.scene import scene_from_ocean
 
-SCREENS = Path("/tmp/whitecap-screens")
 WIDTH, HEIGHT = 256, 144
-
-
-def save(image: np.ndarray, tmp_path: Path, name: str) -> None:
-    from PIL import Image
-
-    Image.fromarray(image).save(tmp_path / name)
-    SCREENS.mkdir(parents=True, exist_ok=True)
-    shutil.copy(tmp_path / name, SCREENS / name)
 
 
 def scene(device: str, sea: SeaState, t: float = 20.0, **settings):
     with Ocean(sea, device=device, **{"size": 128, "patch": 400.0, **settings}) as ocean:
         return scene_from_ocean(ocean, t)
-
-
-def luminance(radiance: np.ndarray) -> np.ndarray:
-    return radiance @ np.array([0.2126, 0.7152, 0.0722])
 
 
 def test_the_glint_lies_near_the_suns_mirror_direction(device, tmp_path):
@@ -43,7 +30,7 @@ def test_the_glint_lies_near_the_suns_mirror_direction(device, tmp_path):
         sun = Sun(elevation=12.0, azimuth=azimuth)
         view = View(Camera((0.0, 0.0, 40.0), yaw=azimuth + 10.0, pitch=-15.0), WIDTH, HEIGHT, sun)
         layers = NumpyRenderer().layers(sea_scene, view)
-        save(layers.image, tmp_path, f"offscreen_glint_{azimuth:.0f}.png")
+        keep(layers.image, tmp_path, f"offscreen_glint_{azimuth:.0f}")
         assert np.isfinite(layers.radiance).all()
         light = np.where(layers.water, luminance(layers.radiance), -np.inf)
         brightest = light >= np.quantile(light[layers.water], 0.995)
@@ -62,7 +49,7 @@ def test_a_calm_sea_mirrors_the_sky(device, tmp_path):
     calm = scene(device, SeaState(spectrum="phillips", wind_speed=0.0))
     view = View(Camera((0.0, 0.0, 10.0), yaw=60.0, pitch=0.0), WIDTH, HEIGHT, Sun(20.0, 0.0))
     layers = NumpyRenderer().layers(calm, view)
-    save(layers.image, tmp_path, "offscreen_calm.png")
+    keep(layers.image, tmp_path, "offscreen_calm")
     d = layers.directions
     water = layers.water & (d[..., 2] < -0.02)
     # the pixel whose ray is the mirror image of this one sees the sky the water reflects
@@ -92,7 +79,7 @@ def test_foam_whitens_the_sea_where_its_coverage_says(device, tmp_path):
     bare = dataclasses.replace(foamy, cascades=tuple(dataclasses.replace(c, foam=np.zeros_like(c.foam))
                                                       for c in foamy.cascades))
     with_foam, without = NumpyRenderer().layers(foamy, view), NumpyRenderer().layers(bare, view)
-    save(with_foam.image, tmp_path, "offscreen_foam.png")
+    keep(with_foam.image, tmp_path, "offscreen_foam")
     water = with_foam.water
     coverage = foamy.read(0, "surface", with_foam.world[water] - peak, peak)[:, 4]
     gain = luminance(with_foam.radiance[water]) - luminance(without.radiance[water])
@@ -111,7 +98,7 @@ def test_far_from_the_origin_the_picture_has_no_holes(device, tmp_path):
         view = View(Camera((x, 0.7 * x, 15.0), yaw=30.0, pitch=-10.0), WIDTH, HEIGHT, Sun(25.0, 100.0))
         pictures[name] = NumpyRenderer().layers(sea_scene, view)
         assert np.isfinite(pictures[name].radiance).all()
-    save(pictures["far"].image, tmp_path, "offscreen_1000km.png")
+    keep(pictures["far"].image, tmp_path, "offscreen_1000km")
     below = pictures["home"].directions[..., 2] < -math.sin(math.radians(1.0))
     for layers in pictures.values():
         assert layers.water[below].mean() > 0.999

@@ -5,22 +5,21 @@ at 3 m, no tiling from 5 km, no sudden loss of detail towards the horizon, no ho
 more flicker 15-40 m ahead than the waves' motion implies, white whitecaps in a gale and none in a light
 breeze, and the two renderers agreeing. The pictures are kept under /tmp/whitecap-screens/regression."""
 
-import shutil
 from pathlib import Path
 
 import httpx
 import numpy as np
 import pytest
-from PIL import Image
 
 import metrics
+from pictures import SCREENS, keep
 from views import BEAUFORT, SHOTS, Shot
 from whitecap import Ocean, SeaState
 from whitecap.render import Camera, Sun, View
 from whitecap.render.numpy_renderer import NumpyRenderer
 from whitecap.render.scene import Scene, scene_from_ocean
 
-SCREENS = Path("/tmp/whitecap-screens/regression")
+KEPT = SCREENS / "regression"
 WIDTH, HEIGHT = 480, 270
 VIEWER_SIZE = {"width": 320, "height": 180}  # software GL draws a quarter of a million pixels a second or so
 SIZE, CASCADES, T = 128, 3, 20.0
@@ -33,12 +32,6 @@ VIEWER_SHOTS = {8: [name for name, shot in SHOTS.items() if shot.beaufort == 8],
 
 def sea(beaufort: int) -> SeaState:
     return SeaState(spectrum="pierson-moskowitz", beaufort=beaufort)
-
-
-def keep(image: np.ndarray, folder: Path, name: str) -> None:
-    Image.fromarray(image).save(folder / f"{name}.png")
-    SCREENS.mkdir(parents=True, exist_ok=True)
-    shutil.copy(folder / f"{name}.png", SCREENS / f"{name}.png")
 
 
 def horizon(shot: Shot, height: int) -> float:
@@ -82,7 +75,7 @@ class Offscreen(dict):
         shot = SHOTS[name]
         picture = self[key] = render(self.scenes[shot.beaufort, t], shot, WIDTH, HEIGHT)
         if t == T:
-            keep(picture, self.folder, f"numpy_{name}")
+            keep(picture, self.folder, f"numpy_{name}", KEPT)
         return picture
 
 
@@ -185,7 +178,7 @@ def viewer_pictures(browser, tmp_path_factory, render_device, serve_viewer) -> d
                 viewer.page.evaluate(f"window.whitecap.setSun({shot.sun[0]}, {shot.sun[1]})")
                 for t in (T, T + DT) if name in FLICKER_SHOTS else (T,):
                     pictures[name, t] = viewer.show(shot.camera, t)
-                keep(pictures[name, T], folder, f"viewer_{name}")
+                keep(pictures[name, T], folder, f"viewer_{name}", KEPT)
         assert not viewer.errors, viewer.errors
     finally:
         viewer.page.close()

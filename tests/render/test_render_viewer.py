@@ -4,17 +4,15 @@ the live stream feeds it, and at high altitude it asks the service for fewer cas
 
 import io
 import json
-import shutil
 import time
-from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
 import httpx
 import numpy as np
 import pytest
 from PIL import Image
+from pictures import SCREENS, keep
 
-SCREENS = Path("/tmp/whitecap-screens")
 SIZE = {"width": 480, "height": 270}  # smaller, the haze of the 10 km view leaves too little motion to measure
 WAIT_MS = 90_000
 VIEWS = {  # name: (x, y, z, yaw, pitch)
@@ -73,13 +71,6 @@ def viewer(browser, viewer_service):
     page.close()
 
 
-def save(picture: np.ndarray, tmp_path: Path, name: str) -> None:
-    path = tmp_path / f"viewer_{name}.png"
-    Image.fromarray(picture).save(path)
-    SCREENS.mkdir(parents=True, exist_ok=True)
-    shutil.copy(path, SCREENS / path.name)
-
-
 def horizon_row(pitch: float, fov: float = 60.0) -> float:
     return SIZE["height"] / 2.0 * (1.0 + np.tan(np.radians(pitch)) / np.tan(np.radians(fov / 2.0)))
 
@@ -93,7 +84,7 @@ def pictures(viewer, tmp_path_factory) -> dict[tuple[str, float], np.ndarray]:
         for name, view in VIEWS.items():
             taken[name, t] = viewer.show(view, t)
             if t == 20.0:
-                save(taken[name, t], folder, name)
+                keep(taken[name, t], folder, f"viewer_{name}")
     return taken
 
 

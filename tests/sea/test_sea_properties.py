@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from whitecap.sea import SeaState
+from whitecap.sea.constants import GRAVITY
 
 SPECTRA = ["phillips", "pierson-moskowitz", "jonswap", "tma", "table"]
 SPREADINGS = ["cos2", "cos2-symmetric", "donelan-banner", "hasselmann", "mitsuyasu"]
@@ -77,7 +78,7 @@ def valid_inputs(draw: st.DrawFn) -> dict:
         values["hs"] = draw(maybe(st.floats(1e-6, 30.0)))
         values["phillips_amplitude"] = draw(st.floats(0.0, 1.0))
         # l up to 10 L keeps e^{−2l/L} (the Phillips energy left) far above underflow
-        values["small_wave_cutoff"] = min(draw(st.floats(0.0, 10.0)) * u10 * u10 / 9.81, 1e3)
+        values["small_wave_cutoff"] = min(draw(st.floats(0.0, 10.0)) * u10 * u10 / GRAVITY, 1e3)
         if spectrum in ("jonswap", "tma"):
             values["fetch"] = draw(st.floats(10.0, 1e7))
     else:

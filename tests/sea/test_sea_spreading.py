@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from whitecap.sea import spreading
+from whitecap.sea.constants import GRAVITY
 from whitecap.sea.spreading import cos2s, spread
 
 NAMES = ["cos2", "cos2-symmetric", "donelan-banner", "hasselmann", "mitsuyasu"]
@@ -120,6 +121,6 @@ def test_young_mitsuyasu_sea_spreads_broadly():
     from whitecap.sea import SeaState
 
     sea = SeaState(wind_speed=15.0, fetch=1e5, spreading="mitsuyasu")
-    age = 15.0 * sea.peak_omega / 9.81
+    age = 15.0 * sea.peak_omega / GRAVITY
     assert 11.5 * age**-2.5 == pytest.approx(5.46, abs=0.05)
     assert float(spreading.mitsuyasu_s(np.array(1.0), age)) == pytest.approx(5.46, abs=0.05)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from whitecap import FoamSettings, Ocean, SeaState
+from whitecap.sea.constants import GRAVITY
 from whitecap.settings import OUTPUTS
 
 pytestmark = pytest.mark.stress
@@ -52,7 +53,7 @@ def test_corners_of_the_parameter_box(device, wind, gamma, depth, chop, patch):
 @pytest.mark.parametrize("spectrum", ["pierson-moskowitz", "jonswap"])
 def test_seas_by_height_and_period(device, spectrum, hs, tp):
     sea = SeaState(spectrum=spectrum, hs=hs, tp=tp, gamma=7.0 if spectrum == "jonswap" else 3.3)
-    patch = 8.0 * 9.81 * tp**2 / (2 * np.pi)  # 8 deep-water peak wavelengths: 4 samples per peak wave
+    patch = 8.0 * GRAVITY * tp**2 / (2 * np.pi)  # 8 deep-water peak wavelengths: 4 samples per peak wave
     for t in TIMES:
         assert_within_bounds(Ocean(sea, size=32, patch=patch, chop=3.0, device=device), t)
 
