@@ -1,8 +1,6 @@
 """Binary stream frames as the service sent them, for byte-for-byte comparisons between services."""
 
 import struct
-import time
-from collections.abc import Callable
 
 from whitecap_client import Stream
 
@@ -23,12 +21,3 @@ def raw_frames(stream: Stream, count: int) -> dict[int, bytes]:
 def frame_t(message: bytes) -> float:
     return FRAME_T.unpack_from(message, 16)[0]
 
-
-def wait_for(condition: Callable[[], bool], seconds: float, what: str,
-             state: Callable[[], object] = lambda: None) -> float:
-    """Seconds until condition() holds, asking it again at once each time; fails after the deadline,
-    saying what state() shows then."""
-    start = time.monotonic()
-    while not condition():
-        assert time.monotonic() - start < seconds, f"{what} within {seconds:g} s: {state()}"
-    return time.monotonic() - start

@@ -12,7 +12,8 @@ import httpx
 import numpy as np
 import pytest
 import yaml
-from frames import raw_frames, wait_for
+from frames import raw_frames
+from helpers import wait_until
 from service_process import SEA, ServiceProcess
 from whitecap_client import ShmReader, Stream, WhitecapError
 
@@ -94,12 +95,14 @@ def tiles_of(service: ServiceProcess, t: float | None) -> list[tuple[bytes, str 
 
 def test_a_sea_change_reaches_every_follower_which_then_serves_the_same_tiles(displays):
     for follower in displays.followers:
-        wait_for(lambda: following(follower), START_SECONDS, "the follower connects", lambda: follow_state(follower))
+        wait_until(lambda: following(follower), START_SECONDS, "the follower connects", lambda: follow_state(follower))
     with displays.leader.client(TOKEN) as leader:
         changed = leader.set_sea({"spectrum": "jonswap", "hs": 2.5, "tp": 9.0, "wind_direction": 20.0})
-    delays = [wait_for(lambda: same_sea(f, changed), CHANGE_SECONDS, "the sea reaches the follower",
-                       lambda: follow_state(f)) for f in displays.followers]
-    print(f"\nsea change reached the followers in {max(delays) * 1e3:.0f} ms")
+    changed_at = time.monotonic()
+    for follower in displays.followers:
+        wait_until(lambda: same_sea(follower, changed), CHANGE_SECONDS, "the sea reaches the follower",
+                   lambda: follow_state(follower))
+    print(f"\nsea change reached the followers in {(time.monotonic() - changed_at) * 1e3:.0f} ms")
     body = {"t": 12.5, "points": POINTS}
     for follower in displays.followers:
         assert read(follower, "/v1/sea")["version"] == changed["version"]
@@ -121,8 +124,8 @@ def test_a_clock_change_reaches_every_follower_and_live_frames_match(displays):
     with displays.leader.client(TOKEN) as leader:
         leader.set_clock(t=777.7, paused=True)
     for follower in displays.followers:
-        wait_for(lambda: read(follower, "/v1/clock")["t"] == 777.7, CHANGE_SECONDS, "the clock reaches the follower",
-                 lambda: read(follower, "/v1/clock"))
+        wait_until(lambda: read(follower, "/v1/clock")["t"] == 777.7, CHANGE_SECONDS, "the clock reaches the follower",
+                   lambda: read(follower, "/v1/clock"))
         assert read(follower, "/v1/clock")["paused"] is True
     assert len({tuple(tiles_of(s, None)) for s in displays.all}) == 1  # "now": the same live frame
     streams = [Stream(s.ws_url, ["height", "displacement", "normal"], dtype="f16", rate=10) for s in displays.all]
@@ -135,7 +138,7 @@ def test_a_clock_change_reaches_every_follower_and_live_frames_match(displays):
     slots = []
     for name in displays.shm:
         with ShmReader(name) as ring:
-            wait_for(lambda: ring_t(ring) == 777.7, CHANGE_SECONDS, "the ring holds the paused frame")
+            wait_until(lambda: ring_t(ring) == 777.7, CHANGE_SECONDS, "the ring holds the paused frame")
             slot = ring.read()
             slots.append((slot.frame, slot.t, slot.sea_version, slot.payload))
     assert all(slot == slots[0] for slot in slots)
@@ -146,8 +149,8 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
     displays.leader.process.kill()
     displays.leader.process.wait()
     for follower in displays.followers:
-        wait_for(lambda: follow_state(follower)["state"] == "reconnecting", START_SECONDS,
-                 "the follower notices its leader is gone", lambda: follow_state(follower))
+        wait_until(lambda: follow_state(follower)["state"] == "reconnecting", START_SECONDS,
+                   "the follower notices its leader is gone", lambda: follow_state(follower))
         assert read(follower, "/v1/health")["status"] == "ok"  # and keeps serving the last state
         assert read(follower, "/v1/stats")["follow"]["last_error"] is not None
     assert tiles_of(displays.followers[0], 12.5) == before
@@ -155,13 +158,13 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
                                             port=displays.leader.port)
     restarted = read(displays.leader, "/v1/sea")
     for follower in displays.followers:
-        wait_for(lambda: following(follower, connections=2) and same_sea(follower, restarted), START_SECONDS,
-                 "the follower takes up the restarted leader", lambda: follow_state(follower))
+        wait_until(lambda: following(follower, connections=2) and same_sea(follower, restarted), START_SECONDS,
+                   "the follower takes up the restarted leader", lambda: follow_state(follower))
     with displays.leader.client(TOKEN) as leader:
         changed = leader.set_sea({"spectrum": "jonswap", "wind_speed": 14.0, "fetch": 2e5})
     for follower in displays.followers:
-        wait_for(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives",
-                 lambda: follow_state(follower))
+        wait_until(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives",
+                   lambda: follow_state(follower))
         assert read(follower, "/v1/sea")["version"] > changed["version"]  # its own count keeps rising
         assert [tile[:2] for tile in tiles_of(follower, 12.5)] == [tile[:2] for tile in tiles_of(displays.leader, 12.5)]
 

@@ -2,22 +2,12 @@
 
 import json
 import socket
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+from helpers import wait_until
 from websockets.sync.client import connect
 from whitecap_client import Stream, StreamFrame
-
-
-def wait_for(condition, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(0.02)
-    raise AssertionError(f"timed out after {timeout} s waiting for {what}")
 
 
 def test_a_subscriber_gets_consecutive_frames_with_the_advertised_header(start_service, device):
@@ -63,7 +53,7 @@ def test_a_resubscription_changes_what_arrives(start_service, device):
     with Stream(service.ws_url, ["height"], rate=20) as stream:
         list(stream.frames(1))
         stream.subscribe(["foam", "jacobian"], lod=2)
-        frame = wait_for(lambda: _next_with(stream, ("foam", 0)), 30, "a foam frame")
+        frame = wait_until(lambda: _next_with(stream, ("foam", 0)), 30, "a foam frame")
         assert set(frame.arrays) == {("jacobian", 0), ("foam", 0)} and frame.arrays["foam", 0].shape == (8, 8)
         assert 0.0 <= frame.arrays["foam", 0].min() and frame.arrays["foam", 0].max() <= 1.0
 
@@ -90,7 +80,7 @@ def test_a_stalled_client_loses_frames_not_memory_and_never_slows_the_others(sta
             return slow[0] if slow and slow[0]["dropped"] >= 10 else None
 
         received = [f.frame for f in fast.frames(5)]
-        slow = wait_for(stalled_stats, 60, "the stalled subscriber to drop frames")
+        slow = wait_until(stalled_stats, 60, "the stalled subscriber to drop frames")
         received += [f.frame for f in fast.frames(20)]
         assert slow["pending"] <= 2  # one control text at most and one frame: never a queue
         gaps = np.diff(received)

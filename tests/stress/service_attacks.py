@@ -1,20 +1,20 @@
 """What the service attacks share: a real `whitecap serve` on a loopback port, its memory as /proc
-tells it, raw sockets for what httpx will not send, and waiting on a condition with a deadline."""
+tells it, raw sockets for what httpx will not send, and the frames a subscriber gets in a while."""
 
 import json
 import socket
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import Any
 
+from helpers import wait_until
 from websockets.sync.client import ClientConnection, connect
 
 from whitecap.server.process import HOST, ServiceProcess
 
 SEA = ("--spectrum", "jonswap", "--wind-speed", "12", "--fetch", "1e5")
-T = TypeVar("T")
 
 
 @contextmanager
@@ -24,17 +24,6 @@ def serving(folder: Path, device: str, *args: str) -> Iterator[ServiceProcess]:
         yield service
     finally:
         assert service.stop(), service.log_text()[-3000:]
-
-
-def wait_until(condition: Callable[[], T], timeout: float, what: str, every: float = 0.02) -> T:
-    """The first true value of condition() before the deadline; `every` paces the polling only."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = condition()
-        if value:
-            return value
-        time.sleep(every)
-    raise AssertionError(f"{what}: not within {timeout} s")
 
 
 def memory_kb(pid: int, key: str = "VmRSS") -> int:

@@ -7,7 +7,8 @@ import threading
 import httpx
 import pytest
 
-from service_attacks import frames_within, next_frame, serving, subscribed, wait_until
+from helpers import wait_until
+from service_attacks import frames_within, next_frame, serving, subscribed
 
 pytestmark = [pytest.mark.stress, pytest.mark.alone]  # a rate measured: not beside another test
 RATE = 30.0

@@ -14,7 +14,8 @@ from whitecap.limits import T_MAX
 from whitecap.ocean import Ocean
 from whitecap.sea.dispersion import omega
 
-from service_attacks import frames_within, next_frame, serving, subscribed, wait_until
+from helpers import wait_until
+from service_attacks import frames_within, next_frame, serving, subscribed
 
 pytestmark = pytest.mark.stress
 BEYOND = (1e308, -1e308, 1e19, 4e16, T_MAX * (1 + 1e-12), -T_MAX * (1 + 1e-12))
