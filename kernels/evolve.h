@@ -35,13 +35,29 @@ inline multiplier_basis multiplier_basis_at(real kx, real ky) {
     return b;
 }
 
-/* Two real fields in one complex spectrum, A + iB = (M_A + i M_B) h; weights: (re over the basis,
-   im over the basis), built by Packing.weights. Branch-free so that it vectorises. */
-inline cvec packed_spectrum(float16 weights, multiplier_basis b, cvec h) {
-    real re = weights.s0 * b.term[0] + weights.s1 * b.term[1] + weights.s2 * b.term[2] + weights.s3 * b.term[3]
-              + weights.s4 * b.term[4] + weights.s5 * b.term[5] + weights.s6 * b.term[6] + weights.s7 * b.term[7];
-    real im = weights.s8 * b.term[0] + weights.s9 * b.term[1] + weights.sa * b.term[2] + weights.sb * b.term[3]
-              + weights.sc * b.term[4] + weights.sd * b.term[5] + weights.se * b.term[6] + weights.sf * b.term[7];
+/* Two real fields in one complex spectrum, A + iB = (M_A + i M_B) h, with M_A + i M_B's real part the weight
+   re_weight times basis term re_term and its imaginary part im_weight times term im_term (weight 0 where it has
+   none): Packing.weights, (re over the basis, im over the basis), has at most one non-zero weight in each. */
+typedef struct {
+    int re_term, im_term;
+    float re_weight, im_weight;
+} plane_multiplier;
+
+inline plane_multiplier plane_multiplier_of(float16 weights) {
+    float w[16];
+    vstore16(weights, 0, w);
+    plane_multiplier m = {0, 0, 0.0f, 0.0f};
+    for (int j = 0; j < 8; ++j) {
+        if (w[j] != 0.0f) m.re_term = j, m.re_weight = w[j];
+        if (w[8 + j] != 0.0f) m.im_term = j, m.im_weight = w[8 + j];
+    }
+    return m;
+}
+
+/* The weighted sums over the whole basis, the same bits: every other product is a zero, and + 0 makes a
+   zero's sign theirs (a sum with +0 in it). */
+inline cvec packed_spectrum(plane_multiplier m, const multiplier_basis* b, cvec h) {
+    real re = m.re_weight * b->term[m.re_term] + 0.0f, im = m.im_weight * b->term[m.im_term] + 0.0f;
     return cvec_mul(cvec_of(re, im), h);
 }
 
@@ -55,9 +71,10 @@ inline cvec evolved_height_at(__global const float* h0, __global const double* o
                           vload_dreal(i, omega), t);
 }
 
-/* The packed spectrum of weights' field pair at wave vectors (kx, ky). */
-inline cvec packed_at(float16 weights, real kx, real ky, cvec h) {
-    return packed_spectrum(weights, multiplier_basis_at(kx, ky), h);
+/* The packed spectrum of a plane's field pair at wave vectors (kx, ky). */
+inline cvec packed_at(plane_multiplier m, real kx, real ky, cvec h) {
+    multiplier_basis basis = multiplier_basis_at(kx, ky);
+    return packed_spectrum(m, &basis, h);
 }
 
 /* Per cascade: the wave-number step 2 pi / patch, the grid spacing, patch_0 / patch_c (cascade 0's grid in

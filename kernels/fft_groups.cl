@@ -27,10 +27,10 @@ void inverse_fft_rows_evolved(__global const float* h0, __global const double* o
     for (int q = 0; q < WC_N / WC_WG; ++q) height[q] = evolved_height_at(h0, omega, row + lid + q * WC_WG, t);
     spectrum += ((size_t)c * planes_count * WC_N + iy) * WC_N;
     for (int p = 0; p < planes_count; ++p) {
-        float16 w = weights[p];
+        plane_multiplier m = plane_multiplier_of(weights[p]);
         for (int q = 0; q < WC_N / WC_WG; ++q) {
             int ix = lid + q * WC_WG;
-            line[bit_reversed(ix)] = packed_at(w, wave_number(ix, dk), ky, height[q]);
+            line[bit_reversed(ix)] = packed_at(m, wave_number(ix, dk), ky, height[q]);
         }
         barrier(CLK_LOCAL_MEM_FENCE);
         inverse_fft(line, twiddle, lid, WC_WG);

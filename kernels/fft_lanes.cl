@@ -79,12 +79,14 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
     float dk = grids[first + c].dk, lane[WC_LANES];
     for (int l = 0; l < WC_LANES; ++l) lane[l] = wave_number(x0 + l, dk);
     real kx = vload_real(0, lane);
+    plane_multiplier multipliers[WC_PLANES];
+    for (int p = 0; p < planes_count; ++p) multipliers[p] = plane_multiplier_of(weights[p]);
     for (int iy = 0; iy < WC_N; ++iy) {
         cvec h = evolved_height_at(h0, omega, group + iy, t);
         multiplier_basis basis = multiplier_basis_at(kx, wave_number(iy, dk));
         int at = bit_reversed(iy);
         for (int p = 0; p < planes_count; ++p)
-            if ((wanted >> p) & 1) lines[p][at] = packed_spectrum(weights[p], basis, h);
+            if ((wanted >> p) & 1) lines[p][at] = packed_spectrum(multipliers[p], &basis, h);
     }
     spectrum += (size_t)c * planes_count * WC_N * WC_N;
     for (int p = 0; p < planes_count; ++p) {

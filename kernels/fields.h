@@ -6,7 +6,7 @@
 #include "complex.h"
 
 /* Field `code` at row iy, lanes x, x + 1, ..., periodic in x; 0 where absent. */
-inline real field_at(__global const float* fields, __constant int* slots, int code, int iy, int x) {
+WC_INLINE real field_at(__global const float* fields, __constant int* slots, int code, int iy, int x) {
     int slot = slots[code];
     if (slot < 0) return 0.0f;
     __global const float* row = fields + ((size_t)slot * WC_N + iy) * WC_N;

@@ -6,6 +6,13 @@
 #ifndef WHITECAP_LANES_H
 #define WHITECAP_LANES_H
 
+/* For the small helpers of the per-texel passes that PoCL would otherwise call, their structs passed through memory */
+#ifdef __clang__
+#define WC_INLINE __attribute__((always_inline)) inline
+#else
+#define WC_INLINE inline
+#endif
+
 #if WC_LANES == 8
 typedef float8 real;
 typedef double8 dreal;
@@ -38,6 +45,12 @@ WC_PLAIN double8 wc_fabs(double8 x) { return as_double8(as_ulong8(x) & 0x7ffffff
 WC_PLAIN float8 wc_copysign(float magnitude, float8 sign) {
     return as_float8((as_uint8(sign) & 0x80000000u) | (as_uint(magnitude) & 0x7fffffffu));
 }
+/* as PoCL's fmax and clamp on x86 (maxps, minps): b where equal, the other operand where one is a NaN */
+WC_PLAIN float8 wc_fmax(float8 a, float8 b) { return a > b || b != b ? a : b; }
+WC_PLAIN float8 wc_clamp(float8 x, float lo, float hi) {
+    float8 low = x > lo ? x : lo;
+    return low < hi ? low : hi;
+}
 WC_PLAIN float8 wc_sqrt(float8 x) {
     return (float8)(__builtin_sqrtf(x.s0), __builtin_sqrtf(x.s1), __builtin_sqrtf(x.s2), __builtin_sqrtf(x.s3),
                     __builtin_sqrtf(x.s4), __builtin_sqrtf(x.s5), __builtin_sqrtf(x.s6), __builtin_sqrtf(x.s7));
@@ -69,6 +82,8 @@ WC_PLAIN void wc_store_half16_rte(float16 v, size_t offset, __global half* p) {
 #define wc_fabs fabs
 #define wc_copysign(magnitude, sign) copysign((real)(magnitude), sign)
 #define wc_sqrt sqrt
+#define wc_fmax fmax
+#define wc_clamp clamp
 #endif
 
 #define vload_real wc_load8
@@ -78,6 +93,8 @@ WC_PLAIN void wc_store_half16_rte(float16 v, size_t offset, __global half* p) {
 #define fabs_real wc_fabs
 #define copysign_real wc_copysign
 #define sqrt_real wc_sqrt
+#define fmax_real wc_fmax
+#define clamp_real wc_clamp
 
 #else
 typedef float real;
@@ -90,6 +107,8 @@ typedef double dreal;
 #define fabs_real fabs
 #define copysign_real copysign
 #define sqrt_real sqrt
+#define fmax_real fmax
+#define clamp_real clamp
 #endif
 
 #endif

@@ -61,7 +61,7 @@ __kernel void assemble_surface(__global const float* fields, const int cascade_s
                vec3_of(chop * field_at(fields, slots, 1, iy, x), chop * field_at(fields, slots, 2, iy, x), h), as_half);
     if ((outputs & WC_FOAM) && first + c == 0) {
         real history = foam_mix.y * vload_real(0, history0 + i) + foam_mix.z * vload_real(0, history1 + i);
-        store1(foam, i, fmax(foam_mix.x * history, breaking(whole_jacobian(strain, i), range)), as_half);
+        store1(foam, i, fmax_real(foam_mix.x * history, breaking(whole_jacobian(strain, i), range)), as_half);
     }
     if (!(outputs & (WC_NORMAL | WC_JACOBIAN))) return;
     tangents t = tangents_of(surface_gradient(fields, slots, iy, x, chop, grids[first + c].spacing, spectral));
