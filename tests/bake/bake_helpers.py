@@ -7,9 +7,23 @@ from pathlib import Path
 SEA_FLAGS = ("--spectrum", "jonswap", "--wind-speed", "14", "--fetch", "8e4")
 
 
+def bake_command(out: Path, *args: str) -> list[str]:
+    return [sys.executable, "-m", "whitecap.cli", "bake", str(out), *args]
+
+
 def run_bake(out: Path, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "whitecap.cli", "bake", str(out), *args]
-    return subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(bake_command(out, *args), capture_output=True, text=True, timeout=timeout)
+
+
+def bake_beside(out: Path, *args: str) -> subprocess.Popen:
+    """The same bake started in the background, to run beside the one a test watches (both mostly start
+    up); finish it with assert_baked."""
+    return subprocess.Popen(bake_command(out, *args), stderr=subprocess.PIPE, text=True)
+
+
+def assert_baked(beside: subprocess.Popen, timeout: float = 300) -> None:
+    _, errors = beside.communicate(timeout=timeout)
+    assert beside.returncode == 0, errors
 
 
 def bake_args(device: str | None, *extra: str, size: int = 32, frames: int = 6, fps: float = 4.0) -> list[str]:

@@ -7,23 +7,12 @@ import time
 from pathlib import Path
 
 import pytest
-from bake_helpers import bake_args, run_bake, tree
-
-
-def serial_beside(out: Path, args: list[str]) -> subprocess.Popen:
-    """The serial bake of the same command, run beside the distributed one: both mostly start up."""
-    return subprocess.Popen([sys.executable, "-m", "whitecap.cli", "bake", str(out), *args], stderr=subprocess.PIPE,
-                            text=True)
-
-
-def assert_baked(serial: subprocess.Popen) -> None:
-    _, errors = serial.communicate(timeout=300)
-    assert serial.returncode == 0, errors
+from bake_helpers import assert_baked, bake_args, bake_beside, run_bake, tree
 
 
 def test_two_local_workers_bake_the_same_bytes_as_one_process(tmp_path, device):
     args = bake_args(device, "--cascades", "2", "--start", "100", frames=13)
-    serial = serial_beside(tmp_path / "serial", args)
+    serial = bake_beside(tmp_path / "serial", *args)
     dask = run_bake(tmp_path / "dask", *args, "--workers", "2")
     assert dask.returncode == 0, dask.stderr
     assert_baked(serial)
@@ -73,7 +62,7 @@ def scheduler(tmp_path):
 
 def test_an_existing_cluster_bakes_the_same_bytes(tmp_path, device, scheduler):
     args = bake_args(device, frames=9)
-    serial = serial_beside(tmp_path / "serial", args)
+    serial = bake_beside(tmp_path / "serial", *args)
     remote = run_bake(tmp_path / "remote", *args, "--scheduler", scheduler)
     assert remote.returncode == 0, remote.stderr
     assert_baked(serial)

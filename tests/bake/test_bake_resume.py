@@ -5,11 +5,10 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 
 import pytest
-from bake_helpers import SEA_FLAGS, bake_args, run_bake, tree
+from bake_helpers import SEA_FLAGS, assert_baked, bake_args, bake_beside, bake_command, run_bake, tree
 
 from whitecap import cli
 from whitecap.bake.exr import read
@@ -23,11 +22,9 @@ def visible_exrs(folder):
 def test_a_killed_bake_resumes_to_the_same_bytes_and_never_shows_a_partial_file(tmp_path, device):
     args = bake_args(device, size=256, frames=24, fps=24.0)
     out = tmp_path / "killed"
-    command = [sys.executable, "-m", "whitecap.cli", "bake", str(out), *args]
-    # the uninterrupted bake runs beside the one that is killed: each spends most of its time starting up
-    whole = subprocess.Popen([*command[:4], str(tmp_path / "whole"), *args], stderr=subprocess.PIPE, text=True)
+    whole = bake_beside(tmp_path / "whole", *args)  # uninterrupted, beside the one that is killed
     checked: set = set()
-    with subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as bake:
+    with subprocess.Popen(bake_command(out, *args), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL) as bake:
         deadline = time.monotonic() + 120
         while bake.poll() is None and time.monotonic() < deadline:
             for path in visible_exrs(out) if out.exists() else []:
@@ -47,8 +44,7 @@ def test_a_killed_bake_resumes_to_the_same_bytes_and_never_shows_a_partial_file(
     listed = {f["name"] for r in manifest["frame_files"] for f in r["files"]}
     assert listed <= {p.name for p in visible_exrs(out)}
 
-    _, whole_errors = whole.communicate(timeout=120)
-    assert whole.returncode == 0, whole_errors
+    assert_baked(whole, timeout=120)
     again = run_bake(out, *args)
     assert again.returncode == 0, again.stderr
     assert tree(out) == tree(tmp_path / "whole")
