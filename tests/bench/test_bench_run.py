@@ -6,6 +6,7 @@ import json
 import pytest
 
 from whitecap.bench.grid import REFERENCE, WHITECAP, WHITECAP_GROUPS, Grid
+from whitecap.bench.latency import Latency
 from whitecap.bench.output import Extras, write_outputs
 from whitecap.bench.peers import available_peers
 from whitecap.bench.run import Plan, run
@@ -59,18 +60,23 @@ def test_a_frames_cascades_share_one_launch_sequence(device):
 
 def test_the_files_hold_the_run(device, tmp_path):
     plan, results = bench(device)
-    extras = Extras(("pyfftw: not installed (pip install 'whitecap[peers]')",), (), ())
+    sea_change = Latency("sea change at every follower (512², 3 cascades, 2 followers)", device, (0.4, 0.5, 0.6))
+    extras = Extras(("pyfftw: not installed (pip install 'whitecap[peers]')",), (), (), displays=(sea_change,))
     text = write_outputs(tmp_path, plan, results, extras, [choose_device(device)[0]])
     assert "Full frame, one cascade" in text and "Targets on " in text and "CPU:" in text
+    [target] = [line.split() for line in text.splitlines() if line.startswith("sea change at every follower")]
+    assert target[-6:] == ["500", "ms", "≤", "1", "s", "met"]
     assert all(len(line) <= TERMINAL_WIDTH for line in text.splitlines()), text
     markdown = (tmp_path / "bench.md").read_text()
     # 20 rows of the full grid, 2 of the summary (N = 16 and 32 are its columns, not rows)
     assert markdown.count("| whitecap |") == 20 + 1 and "not run: pyfftw" in markdown
     grid = markdown[markdown.index("### Every configuration"):]
     assert "Several cascades have no @2N error" in grid and "all = frame + foam" in grid
+    assert "### Several displays: latency (ms)" in markdown and "| sea change at every follower (512²" in markdown
     data = json.loads((tmp_path / "bench.json").read_text())
     assert len(data["results"]) == len(results) and data["machine"]["date"]
     assert data["config"] == plan.config.as_dict()
+    assert data["displays"] == [sea_change.as_dict()] and data["displays"][0]["p50_ms"] == 500.0
     pytest.importorskip("matplotlib")
     from PIL import Image
 

@@ -2,11 +2,12 @@
 
 from whitecap.bench.errors import Errors
 from whitecap.bench.grid import WHITECAP, Case
+from whitecap.bench.latency import Latency, latency_table
 from whitecap.bench.run import Result
 from whitecap.bench.sea import describe_run, describe_sea
 from whitecap.bench.summary import summary_table
 from whitecap.bench.table import TERMINAL_WIDTH, Table, error_cell, ms
-from whitecap.bench.targets import targets_table
+from whitecap.bench.targets import display_targets, targets_table
 from whitecap.bench.throughput import Throughput, throughput_table
 from whitecap.bench.timing import Timing
 from whitecap.config import load_config
@@ -73,3 +74,37 @@ def test_with_two_devices_the_summary_names_each_and_the_targets_say_where():
     targets = targets_table(results, ("0:0", "1:0"))
     assert targets.title == "Targets" and targets.rows[0][0] == "full frame 512² vs pyFFTW complex64 (0:0)"
     assert all(len(line) <= TERMINAL_WIDTH for line in summary.terminal().splitlines() + targets.terminal().splitlines())
+
+
+def _streams(fps: float, bound: float, ticks: float) -> tuple[Throughput, ...]:
+    return (Throughput("stream 512², 1 subscriber process, f16", "0:0", 60.0, "", latency_ticks=0.5),
+            Throughput("loopback socket, 1 reader process, 3.67 MB messages", "cpu", 400.0, ""),
+            Throughput("stream 512², 8 subscriber processes, f16", "0:0", fps, "", latency_ticks=ticks),
+            Throughput("loopback socket, 8 reader processes, 3.67 MB messages", "cpu", bound, ""))
+
+
+def _queries(follower_ms: float, same: bool) -> tuple[Latency, ...]:
+    return (Latency("sea change at every follower (512², 3 cascades, 2 followers)", "0:0", (0.4, 0.6, 0.5)),
+            Latency("point query, 1000 points, leader, a repeated t", "0:0", (0.004, 0.0042)),
+            Latency("point query, 1000 points, leader, now", "0:0", (0.0046,)),
+            Latency("point query, 1000 points, follower, a repeated t", "0:0", (follower_ms / 1e3,), "", same),
+            Latency("point query, 1000 points, follower, now", "0:0", (0.0041,)))
+
+
+def test_display_targets_judge_the_stream_against_its_bound_and_a_follower_by_its_bytes():
+    def verdicts(throughput: tuple[Throughput, ...], displays: tuple[Latency, ...]) -> list[str]:
+        return [t.row()[3] for t in display_targets(throughput, displays, "0:0")]
+
+    assert verdicts(_streams(33.0, 90.0, 1.5), _queries(4.5, True)) == ["met"] * 5
+    assert verdicts(_streams(21.0, 20.0, 2.5), _queries(4.5, False)) == ["met", "missed", "met", "met", "missed"]
+    assert verdicts(_streams(19.0, 20.0, 1.0), _queries(5.5, True)) == ["missed", "met", "met", "met", "missed"]
+    assert verdicts((), ()) == ["not measured"] * 5
+    [_, _, sea, leader, follower] = display_targets(_streams(33.0, 90.0, 1.5), _queries(4.5, True), "0:0")
+    assert (sea.measured, leader.measured, follower.measured) == ("500 ms", "4.6 ms", "4.5 ms, same bytes")
+
+
+def test_a_latency_row_not_measured_says_why_and_has_no_percentiles():
+    failed = Latency("a leader and its followers", "0:0", (), "failed: no leader")
+    table = latency_table([failed, *_queries(4.5, True)])
+    assert failed.p50_ms is None and table.rows[0][2:5] == ("-", "-", "0") and table.rows[0][5] == failed.detail
+    assert table.rows[1][2] == "500" and failed.as_dict()["p99_ms"] is None

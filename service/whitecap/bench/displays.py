@@ -18,16 +18,17 @@ import tempfile
 import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
-from dataclasses import dataclass
 from pathlib import Path
 
 import httpx
 import numpy as np
+import orjson
 
+from whitecap.bench.latency import Latency, latency_table
 from whitecap.bench.references import config_at
 from whitecap.bench.service import running_service
 from whitecap.bench.subscriber import CHANNELS, LENGTH
-from whitecap.bench.table import Table, ms
+from whitecap.bench.table import ms
 from whitecap.bench.throughput import Throughput, throughput_table
 from whitecap.config import OceanConfig
 from whitecap.schema import CHANNELS as COMPONENTS
@@ -125,7 +126,8 @@ def fan_out(service: ServiceProcess, device: str, epoch: float, count: int, seco
     return Throughput(what, device, min(rates),
                       f"slowest display; median {statistics.median(rates):.1f}; service {ticks:.1f} ticks/s; "
                       f"latency p50 {1e3 * latency:.0f} ms ({latency * ticks:.1f} ticks); CPU: service "
-                      f"{server_cpu:.2f}, clients {sum(r['cpu'] for r in found):.2f} cores")
+                      f"{server_cpu:.2f}, clients {sum(r['cpu'] for r in found):.2f} cores",
+                      latency_ticks=latency * ticks)
 
 
 async def _send_until(writer: asyncio.StreamWriter, message: bytes, end: float) -> None:
@@ -143,7 +145,8 @@ async def _send_until(writer: asyncio.StreamWriter, message: bytes, end: float) 
 async def _serve_messages(listener: socket.socket, procs: list[subprocess.Popen], message: bytes,
                           seconds: float) -> None:
     """A sender on an event loop, as the service's is: each reader gets the same buffer, written as fast
-    as its socket takes it."""
+    as its socket takes it. The window opens once every reader is connected and has its first message
+    in (each says so), so that none is still starting inside it."""
     writers: list[asyncio.StreamWriter] = []
     connected = asyncio.Event()
 
@@ -154,8 +157,11 @@ async def _serve_messages(listener: socket.socket, procs: list[subprocess.Popen]
 
     server = await asyncio.start_server(accept, sock=listener)
     await asyncio.wait_for(connected.wait(), CONNECT_S)
-    start = start_window(procs)
-    await asyncio.gather(*(_send_until(w, message, start + seconds + CONNECT_S) for w in writers))
+    end = time.time() + 2 * CONNECT_S + seconds  # a bound only: each sender stops when its reader goes
+    senders = asyncio.gather(*(_send_until(w, message, end) for w in writers))
+    await asyncio.wait_for(asyncio.to_thread(ready, procs), CONNECT_S)
+    start_window(procs)
+    await senders
     server.close()
 
 
@@ -194,28 +200,6 @@ def measure_displays(config: OceanConfig, device: str, counts: tuple[int, ...] =
     return rows
 
 
-@dataclass(frozen=True)
-class Latency:
-    what: str
-    device: str
-    seconds: tuple[float, ...]
-    detail: str = ""
-
-    @property
-    def p50_ms(self) -> float:
-        return 1e3 * float(np.percentile(self.seconds, 50))
-
-    @property
-    def p99_ms(self) -> float:
-        return 1e3 * float(np.percentile(self.seconds, 99))
-
-
-def latency_table(rows: list[Latency]) -> Table:
-    body = tuple((r.what, r.device, ms(r.p50_ms), ms(r.p99_ms), str(len(r.seconds)), r.detail) for r in rows)
-    return Table("Several displays: latency (ms)", ("what", "device", "p50", "p99", "n", "detail"), body,
-                 ("sea change: from the PUT to the leader until every follower serves the new sea version.",))
-
-
 def _seas() -> Iterator[dict]:
     for i in range(10_000):
         yield {"spectrum": "jonswap", "hs": 2.0 + 0.01 * i, "tp": 8.0 + 0.005 * i}
@@ -250,23 +234,29 @@ def sea_changes(leader: httpx.Client, followers: list[httpx.Client], changes: in
 
 
 def point_queries(services: dict[str, httpx.Client], count: int, device: str) -> list[Latency]:
-    """1 000 points per request on a warm service: at a repeated t (its frame cached), and now."""
+    """1 000 points per request on a warm service: at a repeated t (its frame cached), and now. Each
+    request is encoded as it is sent, as a physics host's would be (orjson: the json module alone took
+    a millisecond of the round trip); every service after the first is compared with it, byte for byte."""
     points = np.random.default_rng(1).uniform(-2000.0, 2000.0, (POINTS, 2)).tolist()
-    rows, answers = [], {}
+    rows, first = [], {}
     for name, http in services.items():
         for label, when in (("a repeated t", {"t": 12.5}), ("now", {})):
             body = {"points": points, **when}
-            answers[name, label] = http.post("/v1/query", json=body).content  # warm
+            answer = _post_json(http, "/v1/query", body).content  # warm
+            first.setdefault(label, answer)
             times = []
             for _ in range(count):
                 start = time.perf_counter()
-                http.post("/v1/query", json=body).raise_for_status()
+                _post_json(http, "/v1/query", body).raise_for_status()
                 times.append(time.perf_counter() - start)
-            rows.append(Latency(f"point query, {POINTS} points, {name}, {label}", device, tuple(times)))
-    same = len({answers[name, "a repeated t"] for name in services}) == 1
-    rows[0] = Latency(rows[0].what, device, rows[0].seconds,
-                      f"leader and follower answer with the same bytes: {'yes' if same else 'NO'}")
+            agrees = None if label == "now" or not rows else answer == first[label]
+            detail = "" if agrees is None else f"the same bytes as the leader's: {'yes' if agrees else 'NO'}"
+            rows.append(Latency(f"point query, {POINTS} points, {name}, {label}", device, tuple(times), detail, agrees))
     return rows
+
+
+def _post_json(http: httpx.Client, path: str, body: dict) -> httpx.Response:
+    return http.post(path, content=orjson.dumps(body), headers={"content-type": "application/json"})
 
 
 def measure_following(config: OceanConfig, device: str, changes: int = 5, queries: int = 100,

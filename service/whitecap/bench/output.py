@@ -13,6 +13,7 @@ from whitecap.bench.bake import BAKE_COMPRESSIONS
 from whitecap.bench.bake_profile import BakeProfile, bake_profile_table, profile_bake
 from whitecap.bench.codecs import Codec, codec_table, measure_codecs
 from whitecap.bench.foam import FoamRun, foam_table, measure_foam, plot_foam
+from whitecap.bench.latency import Latency, latency_table
 from whitecap.bench.machine import Machine, describe
 from whitecap.bench.plot import plot
 from whitecap.bench.profile import Profile, profile_all, profile_table
@@ -22,7 +23,7 @@ from whitecap.bench.sea import describe_run
 from whitecap.bench.summary import summary_table
 from whitecap.bench.table import TERMINAL_WIDTH, Table
 from whitecap.bench.targets import targets_table
-from whitecap.bench.throughput import Throughput, measure_throughput, throughput_table
+from whitecap.bench.throughput import Throughput, measure_following, measure_throughput, throughput_table
 from whitecap.runtime import DeviceInfo
 
 PROFILE_FRAMES = {True: 5, False: 20}  # by quick
@@ -30,7 +31,8 @@ PROFILE_FRAMES = {True: 5, False: 20}  # by quick
 
 @dataclass(frozen=True)
 class Extras:
-    """What a run adds beside the grid: skipped peers, the profile, the throughput and the foam rows."""
+    """What a run adds beside the grid: skipped peers, the profile, the throughput, the foam rows and the
+    several displays' latencies (a leader and its followers)."""
 
     missing: tuple[str, ...]
     profiles: tuple[Profile, ...]
@@ -38,6 +40,7 @@ class Extras:
     foam: FoamRun | None = None
     codecs: tuple[Codec, ...] | str = ()  # every EXR codec on a baked frame; a sentence where it failed
     bake_profiles: tuple[BakeProfile, ...] = ()  # the bake's stages, per codec of the bake rows
+    displays: tuple[Latency, ...] = ()
 
     @classmethod
     def collect(cls, plan: Plan, results: list[Result], missing: list[str], profile: bool, throughput: bool,
@@ -45,6 +48,7 @@ class Extras:
         profiles = (profile_all(plan.config, [r.case for r in results], plan.t, PROFILE_FRAMES[plan.quick], progress)
                     if profile else [])
         rows = measure_throughput(plan, progress) if throughput else ()
+        displays = measure_following(plan, progress) if throughput else ()
         coverage = measure_foam(plan.config.ocean, plan.grid.devices[0], plan.quick, progress) if foam else None
         codecs, stages = (), ()
         if throughput:
@@ -53,12 +57,12 @@ class Extras:
             codecs = measure_codecs(plan.config, device, plan.quick)
             stages = tuple(profile_bake(plan.config, device, c, plan.quick) for c in BAKE_COMPRESSIONS)
         return cls(tuple(missing), tuple(profiles), tuple(rows), coverage,
-                   codecs if isinstance(codecs, str) else tuple(codecs), stages)
+                   codecs if isinstance(codecs, str) else tuple(codecs), stages, tuple(displays))
 
 
 def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = False) -> list[Table]:
     """bench.md's tables, or (terminal) the short report: the summary, the targets, short throughput."""
-    targets = targets_table(results, plan.grid.devices, extras.throughput)
+    targets = targets_table(results, plan.grid.devices, extras.throughput, extras.displays)
     summary = summary_table(results)
     not_run = tuple(f"not run: {m}" for m in extras.missing)
     summary = dataclasses.replace(summary, notes=summary.notes + not_run)
@@ -69,6 +73,8 @@ def tables(plan: Plan, results: list[Result], extras: Extras, terminal: bool = F
         found.append(profile_table(list(extras.profiles), per_stage=not terminal))
     if extras.throughput:
         found.append(throughput_table(list(extras.throughput), details=not terminal))
+    if extras.displays and not terminal:
+        found.append(latency_table(list(extras.displays)))
     if extras.bake_profiles and not terminal:
         found.append(bake_profile_table(list(extras.bake_profiles)))
     if extras.codecs and not terminal:
@@ -113,4 +119,5 @@ def _json(plan: Plan, results: list[Result], extras: Extras, machine: Machine) -
             "throughput": [dataclasses.asdict(t) for t in extras.throughput],
             "foam": dataclasses.asdict(extras.foam) if extras.foam else None,
             "codecs": extras.codecs if isinstance(extras.codecs, str) else [dataclasses.asdict(c) for c in extras.codecs],
-            "bake_profile": [dataclasses.asdict(p) for p in extras.bake_profiles]}
+            "bake_profile": [dataclasses.asdict(p) for p in extras.bake_profiles],
+            "displays": [d.as_dict() for d in extras.displays]}

@@ -4,6 +4,7 @@ against Blender's own Ocean bake timed beside whitecap's (where bpy runs), and t
 from dataclasses import dataclass
 
 from whitecap.bench.grid import WHITECAP
+from whitecap.bench.latency import Latency
 from whitecap.bench.peers import FFTW_THREADS
 from whitecap.bench.run import Result
 from whitecap.bench.table import Table, error_cell, ms
@@ -13,6 +14,11 @@ FFTW_PEER = f"pyfftw complex64 x{FFTW_THREADS}"
 FLOAT32_HEIGHT_ERROR = 1e-6  # of sigma_h
 FRAME_LIMITS_MS = {512: 2.0, 1024: 9.0, 2048: 45.0}  # the full frame at one cascade
 THREE_CASCADES_RATIO = 2.6  # the full frame of three cascades at 512², against one
+DISPLAYS = 8  # stream subscriber processes the fan-out targets are judged at
+DISPLAY_FPS = 30.0  # each, or the loopback socket's bound beside it where that is lower
+LATENCY_TICKS = 2.0  # frame latency p50
+SEA_CHANGE_MS = 1000.0  # p50, a sea change until every follower serves it
+POINT_QUERY_MS = 5.0  # p50, 1 000 points per request
 
 
 @dataclass(frozen=True)
@@ -78,15 +84,65 @@ def device_targets(results: list[Result], device: str) -> list[Target]:
     ]
 
 
-def targets_table(results: list[Result], devices: tuple[str, ...], throughput: tuple[Throughput, ...] = ()) -> Table:
-    """throughput: this run's throughput rows, which the bake targets compare (bench.bake)."""
+def _following(displays: tuple[Latency, ...], device: str, prefix: str) -> list[Latency]:
+    return [d for d in displays if d.device == device and d.what.startswith(prefix) and d.seconds]
+
+
+def _p50_target(name: str, rows: list[Latency], limit_ms: float) -> Target:
+    """The slowest p50 of its rows (a point query's at a repeated t and now), with a follower's answer
+    against the leader's."""
+    limit = f"≤ {ms(limit_ms)} ms" if limit_ms < 1000 else f"≤ {limit_ms / 1000:g} s"
+    if not rows:
+        return Target(name, "-", limit, None)
+    slowest = max(r.p50_ms or 0.0 for r in rows)
+    agree = [r.agrees for r in rows if r.agrees is not None]
+    same = "" if not agree else ", same bytes" if all(agree) else ", OTHER bytes"
+    return Target(name, f"{ms(slowest)} ms{same}", limit, slowest <= limit_ms and all(agree))
+
+
+def display_targets(throughput: tuple[Throughput, ...], displays: tuple[Latency, ...], device: str) -> list[Target]:
+    """The several displays': the stream to 8 subscriber processes against the loopback socket's bound
+    measured after it, its frame latency, a sea change through the followers, point queries."""
+    from whitecap.bench.displays import POINTS, SIZE
+
+    at = next((i for i, r in enumerate(throughput) if r.device == device
+               and r.what.startswith(f"stream {SIZE}², {DISPLAYS} subscriber processes")), None)
+    stream = None if at is None else throughput[at]
+    bound = next((r.fps for r in throughput[(at or 0) + 1:]
+                  if r.what.startswith(f"loopback socket, {DISPLAYS} reader processes")), None)
+    name, limit = f"stream {SIZE}² to {DISPLAYS} subscribers, frames/s", f"≥ {DISPLAY_FPS:g} or bound"
+    if stream is None or stream.fps is None:
+        rate = Target(name, "-", limit, None)
+    else:
+        floor = DISPLAY_FPS if bound is None else min(DISPLAY_FPS, bound)
+        rate = Target(name, f"{stream.fps:.1f}" + ("" if bound is None else f" (bound {bound:.1f})"), limit,
+                      stream.fps >= floor)
+    ticks = None if stream is None else stream.latency_ticks
+    latency = Target(f"frame latency p50, {DISPLAYS} subscribers", "-" if ticks is None else f"{ticks:.1f} ticks",
+                     f"≤ {LATENCY_TICKS:g} ticks", None if ticks is None else ticks <= LATENCY_TICKS)
+    queries = {who: _following(displays, device, f"point query, {POINTS} points, {who}")
+               for who in ("leader", "follower")}
+    return [rate, latency,
+            _p50_target("sea change at every follower, p50", _following(displays, device, "sea change"),
+                        SEA_CHANGE_MS),
+            *(_p50_target(f"{POINTS}-point query, {who}, p50", rows, POINT_QUERY_MS) for who, rows in queries.items())]
+
+
+def targets_table(results: list[Result], devices: tuple[str, ...], throughput: tuple[Throughput, ...] = (),
+                  displays: tuple[Latency, ...] = ()) -> Table:
+    """throughput: this run's throughput rows, which the bake and stream targets compare (bench.bake);
+    displays: its leader's and followers' latencies."""
     from whitecap.bench.bake import bake_targets, blender_note
 
     several = len(devices) > 1
     rows = tuple((f"{t.name} ({device})" if several else t.name, *t.row()[1:]) for device in devices
-                 for t in [*device_targets(results, device), *bake_targets(throughput, device)])
+                 for t in [*device_targets(results, device), *bake_targets(throughput, device),
+                           *display_targets(throughput, displays, device)])
     notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade unless named, "
              "its float32 height error beside its time. bake = `whitecap bake`, all outputs to half-float EXR.",
-             blender_note(throughput))
+             blender_note(throughput),
+             "stream: its slowest subscriber process; bound: the loopback socket's for as many readers, measured "
+             "beside it. sea change: until every follower serves it. point query: the slower p50 of a repeated t "
+             "and now, a follower's answer compared with the leader's.")
     title = "Targets" + ("" if several else f" on {devices[0]}" if devices else "")
     return Table(title, ("target", "measured", "limit", "verdict"), rows, notes)

@@ -7,6 +7,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from whitecap.bench.blender import TARGET_SIZE, blender_bakes
+from whitecap.bench.latency import Latency
 from whitecap.bench.run import Plan, installed, one_line
 from whitecap.bench.table import Table
 
@@ -19,6 +20,7 @@ class Throughput:
     detail: str
     cpu_ms: float | None = None  # CPU time per frame, every thread of the process, where measured
     bytes_per_frame: float | None = None  # a bake's files
+    latency_ticks: float | None = None  # a stream's frame latency p50, in the service's ticks
 
 
 def blender_at_target(rows: tuple[Throughput, ...]) -> Throughput | None:
@@ -60,6 +62,25 @@ def _displays(plan: Plan, device: str, progress: Callable[[str], None]) -> list[
                                 seconds=2.0 if plan.quick else 5.0, progress=progress)
     except Exception as error:
         return [Throughput(what, device, None, f"failed: {one_line(error)}")]
+
+
+def measure_following(plan: Plan, progress: Callable[[str], None]) -> list[Latency]:
+    """A leader and its followers on each device: sea and clock changes through them, point queries on
+    them (whitecap.bench.displays). Not in a quick run: three services to start."""
+    what = "a leader and its followers"
+    if plan.quick:
+        return []
+    if reason := _missing("whitecap.server"):
+        return [Latency(what, device, (), reason) for device in plan.grid.devices]
+    from whitecap.bench.displays import measure_following as following
+
+    rows = []
+    for device in plan.grid.devices:
+        try:
+            rows += following(plan.config, device, progress=progress)
+        except Exception as error:
+            rows.append(Latency(what, device, (), f"failed: {one_line(error)}"))
+    return rows
 
 
 def throughput_table(rows: list[Throughput], details: bool = True) -> Table:

@@ -36,8 +36,9 @@ class QueryBody(BaseModel):
 
 class _QuickJsonRequest(Request):
     """A request whose JSON body orjson reads (the json module took a 1 000-point query's half
-    millisecond). What orjson refuses (NaN, Infinity, integers past 64 bits, UTF-16, malformed JSON) the
-    json module reads, or refuses, as before: the same values, the same errors."""
+    millisecond). What orjson refuses (NaN, Infinity, UTF-16, malformed JSON) the json module reads, or
+    refuses, as before: the same values, the same errors. Only an integer past 64 bits, out of every
+    field's range, reads as a float, which its error then quotes."""
 
     async def json(self) -> Any:
         if not hasattr(self, "_json"):
