@@ -17,7 +17,7 @@ from whitecap.plan import OceanPlan
 from whitecap.runtime import Runtime, choose_device
 from whitecap.schema import CHANNELS, OUTPUT_BITS, OUTPUTS
 from whitecap.strategies import (FFTStrategy, Geometry, KernelArgs, Spectrum, Transform, choose_strategy, launch,
-                                 packed_h0)
+                                 packed_h0, typed_kernel)
 
 BATCH_BYTES = 512 << 20  # the most the intermediate buffers of one launch's cascades take
 # per cascade, kernels/evolve.h's cascade_grid (C's padding)
@@ -137,8 +137,10 @@ class OpenCLBackend:
         program = self.strategy.program()
         self.fft = self.strategy.bind(program)
         self.assemble, self.texel_strain, self.sum_strain, self.accumulate = (
-            cl.Kernel(program, name) for name in ("assemble_surface", "texel_strain", "summed_strain",
-                                                  "accumulate_foam"))
+            typed_kernel(program, name, args) for name, args in (("assemble_surface", SurfaceArgs),
+                                                                 ("texel_strain", TexelStrainArgs),
+                                                                 ("summed_strain", StrainArgs),
+                                                                 ("accumulate_foam", FoamStepArgs)))
         self.lanes = self.strategy.lanes
         self.cascades = len(plan.cascades)
         self.spectrum = uploaded_spectrum(rt, self.strategy, plan)
@@ -158,7 +160,7 @@ class OpenCLBackend:
     @property
     def foam_range(self) -> cltypes.float2:
         """(threshold, ramp) of the breaking source; the threshold is calibrated on first use."""
-        return cltypes.make_float2(self.plan.foam_threshold, self.settings.foam.ramp)
+        return np.array((self.plan.foam_threshold, self.settings.foam.ramp), cltypes.float2)
 
     def _packing(self, fields: tuple[str, ...]) -> PackingBuffers:
         if fields not in self._packings:
@@ -276,7 +278,7 @@ class OpenCLBackend:
         fields from the chunk starting at `first`) into out; with mix, cascade 0's the whole surface's foam."""
         n = self.size
         bits = sum(OUTPUT_BITS[name] for name in outputs if name != "foam" or mix is not None)
-        mix4 = cltypes.make_float4(*((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4))
+        mix4 = np.array((mix.carry, *mix.weights, 0.0) if mix else (0.0,) * 4, cltypes.float4)
         common = self._common(packing)
         common["fields"] = self.fields_g.get_sub_region(4 * (shown - first) * common["cascade_stride"],
                                                         4 * count * common["cascade_stride"]) \
@@ -296,7 +298,7 @@ class OpenCLBackend:
             self._add_strain(first, count, packing)
         self.runtime.record("foam step", launch(
             self.runtime.queue, self.accumulate, Geometry((n // self.lanes, n)),
-            FoamStepArgs(self.strain_g, self.foam_range, self.decay, cltypes.make_int2(*modes), *self.history_g)))
+            FoamStepArgs(self.strain_g, self.foam_range, self.decay, np.array(modes, cltypes.int2), *self.history_g)))
         self.launches += 1
 
     def identity(self) -> str:

@@ -9,6 +9,7 @@ runs a work-group's items one after another and vectorises explicit vector types
 work-item loops."""
 
 import dataclasses
+import functools
 import os
 from dataclasses import dataclass
 from functools import cached_property
@@ -34,12 +35,38 @@ class KernelArgs:
     are coerced to their declared type."""
 
     def __post_init__(self) -> None:
-        for f in dataclasses.fields(self):
-            if isinstance(f.type, type) and issubclass(f.type, np.generic):
-                object.__setattr__(self, f.name, f.type(getattr(self, f.name)))
+        for name, kind in self.coerced():
+            object.__setattr__(self, name, kind(getattr(self, name)))
+
+    @classmethod
+    @functools.cache
+    def names(cls) -> tuple[str, ...]:
+        return tuple(f.name for f in dataclasses.fields(cls))
+
+    @classmethod
+    @functools.cache
+    def coerced(cls) -> tuple[tuple[str, type], ...]:
+        return tuple((f.name, f.type) for f in dataclasses.fields(cls)
+                     if isinstance(f.type, type) and issubclass(f.type, np.generic))
+
+    @classmethod
+    @functools.cache
+    def scalar_dtypes(cls) -> tuple[np.dtype | None, ...]:
+        """Each argument's scalar type (a numpy scalar type or a pyopencl.cltypes vector), None for a buffer."""
+        return tuple(np.dtype(f.type) if isinstance(f.type, np.dtype) or (isinstance(f.type, type) and
+                                                                          issubclass(f.type, np.generic))
+                     else None for f in dataclasses.fields(cls))
 
     def values(self) -> tuple:
-        return tuple(getattr(self, f.name) for f in dataclasses.fields(self))
+        return tuple(getattr(self, name) for name in self.names())
+
+
+def typed_kernel(program: cl.Program, name: str, args: type[KernelArgs]) -> cl.Kernel:
+    """The kernel with its scalar argument types declared, so that setting its arguments packs them
+    directly (pyopencl's untyped path takes microseconds per scalar)."""
+    kernel = cl.Kernel(program, name)
+    kernel.set_scalar_arg_dtypes(args.scalar_dtypes())
+    return kernel
 
 
 @dataclass(frozen=True)
@@ -152,7 +179,7 @@ class FFTStrategy:
     name: ClassVar[str]
     source: ClassVar[str]  # the .cl file of its FFT passes
     lanes: ClassVar[int]  # adjacent values per work-item of the stage passes (complex.h's WC_LANES)
-    kernel_names: ClassVar[tuple[str, ...]]  # its FFT kernels
+    kernel_args: ClassVar[dict[str, type[KernelArgs]]]  # its FFT kernels, each with its arguments' type
 
     def __init__(self, device: DeviceInfo, size: int) -> None:
         self.device, self.size = device, size
@@ -177,7 +204,7 @@ class FFTStrategy:
         of them takes local memory as an argument."""
         program, device = program or self.program(), self.device.device
         return {name: cl.Kernel(program, name).get_work_group_info(cl.kernel_work_group_info.LOCAL_MEM_SIZE, device)
-                for name in self.kernel_names}
+                for name in self.kernel_args}
 
     def unfit(self) -> str | None:
         """Why the strategy cannot run on the device at this N, or None where it can."""
@@ -213,7 +240,7 @@ class BoundStrategy:
 
     def __init__(self, strategy: FFTStrategy, program: cl.Program, twiddle_g: cl.Buffer) -> None:
         self.strategy, self.twiddle_g = strategy, twiddle_g
-        self.kernels = {name: cl.Kernel(program, name) for name in strategy.kernel_names}
+        self.kernels = {name: typed_kernel(program, name, args) for name, args in strategy.kernel_args.items()}
 
     def enqueue(self, queue: cl.CommandQueue, job: Transform) -> list[tuple[str, cl.Event]]:
         """The passes of one transform, each with its stage name."""
@@ -224,7 +251,8 @@ class Lanes(FFTStrategy):
     name = "lanes"
     source = "fft_lanes.cl"
     lanes = LANES
-    kernel_names = ("inverse_fft_columns_evolved_lanes", "inverse_fft_rows_lanes", "inverse_fft_rows_to_height_lanes")
+    kernel_args = {"inverse_fft_columns_evolved_lanes": LanesColumnsArgs, "inverse_fft_rows_lanes": LanesRowsArgs,
+                   "inverse_fft_rows_to_height_lanes": LanesHeightArgs}
 
     def defines(self) -> dict[str, int]:
         return {**super().defines(), "WC_PLANES": len(PAIRS)}
@@ -261,7 +289,7 @@ class Groups(FFTStrategy):
     name = "groups"
     source = "fft_groups.cl"
     lanes = 1
-    kernel_names = ("inverse_fft_rows_evolved", "inverse_fft_columns")
+    kernel_args = {"inverse_fft_rows_evolved": EvolveArgs, "inverse_fft_columns": GroupsColumnsArgs}
 
     @cached_property
     def items_per_line(self) -> int:
