@@ -5,6 +5,7 @@ x0 + D(x0) = p by Newton steps on the bilinear-sampled fields (falling back to t
 x0 <- p - D(x0) where the surface nearly folds), then report h, D and the normal at x0.
 """
 
+import itertools
 import json
 from collections.abc import Awaitable, Callable
 from dataclasses import dataclass
@@ -101,20 +102,20 @@ class _Cells:
         self.fv = (v - cv)[:, None]
         fu = (u - cu)[:, None]
         i1, row0, row1 = (i0 + 1) & wrap, j0 * n, ((j0 + 1) & wrap) * n
-        corners = np.stack([row0 + i0, row0 + i1, row1 + i0, row1 + i1], axis=1)  # (cascades, 4, points)
-        texels = np.empty((len(tiles), components, 4, len(x)))
+        corners = np.stack([row0 + i0, row0 + i1, row1 + i0, row1 + i1], axis=1).reshape(len(tiles), 2, 2, -1)
+        texels = np.empty((len(tiles), components, 2, 2, len(x)))  # (cascades, C, row, column, points)
         for into, tile, at in zip(texels, tiles, corners):  # reshape: a view, tiles are C-contiguous
-            into[...] = tile.reshape(n * n, components).take(at, axis=0).transpose(2, 0, 1)
-        t00, t01, t10, t11 = texels.transpose(2, 0, 1, 3)
-        self.across_top, self.across_bottom = t01 - t00, t11 - t10
-        top = t00 + self.across_top * fu
-        self.down = t10 + self.across_bottom * fu - top
-        self.value = top + self.down * self.fv
+            into[...] = tile.reshape(n * n, components).take(at, axis=0).transpose(3, 0, 1, 2)
+        self.across = texels[:, :, :, 1] - texels[:, :, :, 0]  # along each row, top then bottom
+        rows = self.across * fu[:, :, None]  # in place from here: fresh arrays cost more than the sums
+        rows += texels[:, :, :, 0]
+        self.down = rows[:, :, 1] - rows[:, :, 0]
+        self.value = self.down * self.fv
+        self.value += rows[:, :, 0]
 
     def along_x(self, components: int) -> np.ndarray:
         """The interpolant's slope along x of the first `components`, per cascade."""
-        return (self.across_top[:, :components] * (1 - self.fv)
-                + self.across_bottom[:, :components] * self.fv) * self.scale
+        return (self.across[:, :components, 0] * (1 - self.fv) + self.across[:, :components, 1] * self.fv) * self.scale
 
     def along_y(self, components: int) -> np.ndarray:
         return self.down[:, :components] * self.scale
@@ -135,8 +136,9 @@ def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray
         open_ = np.maximum(np.abs(rx), np.abs(ry)) >= TOLERANCE
         if not open_.any() or step == ITERATIONS:
             break
-        along_x, along_y = cells.along_x(2).sum(axis=0)[:, open_], cells.along_y(2).sum(axis=0)[:, open_]
-        todo, rx, ry = todo[open_], rx[open_], ry[open_]
+        along_x, along_y = cells.along_x(2).sum(axis=0), cells.along_y(2).sum(axis=0)
+        if not open_.all():
+            todo, rx, ry, along_x, along_y = todo[open_], rx[open_], ry[open_], along_x[:, open_], along_y[:, open_]
         a, b, c, e = 1.0 + along_x[0], along_y[0], along_x[1], 1.0 + along_y[1]
         det = a * e - b * c
         newton = det > MIN_DETERMINANT
@@ -148,7 +150,7 @@ def invert(surface: Surface, px: np.ndarray, py: np.ndarray) -> tuple[np.ndarray
 
 def answer(frame: Frame, points: list[tuple[float, float]]) -> dict:
     """A query's answer: per point height, displacement, normal, source x0 and residual (float64 arrays)."""
-    p = np.asarray(points, np.float64)
+    p = np.fromiter(itertools.chain.from_iterable(points), np.float64, 2 * len(points)).reshape(-1, 2)
     surface = Surface.of(frame)
     x0, y0, displacement, residual = invert(surface, p[:, 0], p[:, 1])
     return {

@@ -159,7 +159,8 @@ def _tile_headers(service: Service, frame: Frame, channel: str, params: tiles.Ti
     }
 
 
-async def point_query(service: ServiceDep, body: query.QueryBody) -> Response:
+async def point_query(request: Request, body: query.QueryBody) -> Response:
+    service = service_of(request)  # not a dependency: FastAPI would call it on a worker thread
     if len(body.points) > service.limits.max_points:
         raise WhitecapError("body.points", f"at most {service.limits.max_points} points per call "
                                            f"(--max-points), got {len(body.points)}")
