@@ -86,7 +86,7 @@ def _streams(fps: float, bound: float, ticks: float) -> tuple[Throughput, ...]:
 def _queries(follower_ms: float, same: bool) -> tuple[Latency, ...]:
     return (Latency("sea change at every follower (512², 3 cascades, 2 followers)", "0:0", (0.4, 0.6, 0.5)),
             Latency("point query, 1000 points, leader, a repeated t", "0:0", (0.004, 0.0042)),
-            Latency("point query, 1000 points, leader, now", "0:0", (0.0046,)),
+            Latency("point query, 1000 points, leader, now", "0:0", (0.009,)),  # waited for a frame: not judged
             Latency("point query, 1000 points, follower, a repeated t", "0:0", (follower_ms / 1e3,), "", same),
             Latency("point query, 1000 points, follower, now", "0:0", (0.0041,)))
 
@@ -100,7 +100,7 @@ def test_display_targets_judge_the_stream_against_its_bound_and_a_follower_by_it
     assert verdicts(_streams(19.0, 20.0, 1.0), _queries(5.5, True)) == ["missed", "met", "met", "met", "missed"]
     assert verdicts((), ()) == ["not measured"] * 5
     [_, _, sea, leader, follower] = display_targets(_streams(33.0, 90.0, 1.5), _queries(4.5, True), "0:0")
-    assert (sea.measured, leader.measured, follower.measured) == ("500 ms", "4.6 ms", "4.5 ms, same bytes")
+    assert (sea.measured, leader.measured, follower.measured) == ("500 ms", "4.1 ms", "4.5 ms, same bytes")
 
 
 def test_a_latency_row_not_measured_says_why_and_has_no_percentiles():

@@ -89,8 +89,7 @@ def _following(displays: tuple[Latency, ...], device: str, prefix: str) -> list[
 
 
 def _p50_target(name: str, rows: list[Latency], limit_ms: float) -> Target:
-    """The slowest p50 of its rows (a point query's at a repeated t and now), with a follower's answer
-    against the leader's."""
+    """The slowest p50 of its rows, with a follower's answer against the leader's."""
     limit = f"≤ {ms(limit_ms)} ms" if limit_ms < 1000 else f"≤ {limit_ms / 1000:g} s"
     if not rows:
         return Target(name, "-", limit, None)
@@ -120,7 +119,7 @@ def display_targets(throughput: tuple[Throughput, ...], displays: tuple[Latency,
     ticks = None if stream is None else stream.latency_ticks
     latency = Target(f"frame latency p50, {DISPLAYS} subscribers", "-" if ticks is None else f"{ticks:.1f} ticks",
                      f"≤ {LATENCY_TICKS:g} ticks", None if ticks is None else ticks <= LATENCY_TICKS)
-    queries = {who: _following(displays, device, f"point query, {POINTS} points, {who}")
+    queries = {who: _following(displays, device, f"point query, {POINTS} points, {who}, a repeated t")
                for who in ("leader", "follower")}
     return [rate, latency,
             _p50_target("sea change at every follower, p50", _following(displays, device, "sea change"),
@@ -142,7 +141,8 @@ def targets_table(results: list[Result], devices: tuple[str, ...], throughput: t
              "its float32 height error beside its time. bake = `whitecap bake`, all outputs to half-float EXR.",
              blender_note(throughput),
              "stream: its slowest subscriber process; bound: the loopback socket's for as many readers, measured "
-             "beside it. sea change: until every follower serves it. point query: the slower p50 of a repeated t "
-             "and now, a follower's answer compared with the leader's.")
+             "beside it. sea change: until every follower serves it. point query: at a repeated t, its frame "
+             "cached, a follower's answer compared with the leader's (now, which may wait for the next tick's "
+             "frame, is in the latency table).")
     title = "Targets" + ("" if several else f" on {devices[0]}" if devices else "")
     return Table(title, ("target", "measured", "limit", "verdict"), rows, notes)
