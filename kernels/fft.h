@@ -12,10 +12,15 @@
 #define WC_FFT_SYNC()
 #endif
 
+/* The low WC_LOG2N bits of i reversed, by swapping halves of ever larger blocks of bits. */
 inline int bit_reversed(int i) {
-    int r = 0;
-    for (int b = 0; b < WC_LOG2N; ++b, i >>= 1) r = (r << 1) | (i & 1);
-    return r;
+    uint r = (uint)i;
+    r = ((r >> 1) & 0x55555555u) | ((r & 0x55555555u) << 1);
+    r = ((r >> 2) & 0x33333333u) | ((r & 0x33333333u) << 2);
+    r = ((r >> 4) & 0x0f0f0f0fu) | ((r & 0x0f0f0f0fu) << 4);
+    r = ((r >> 8) & 0x00ff00ffu) | ((r & 0x00ff00ffu) << 8);
+    r = (r >> 16) | (r << 16);
+    return (int)(r >> (32 - WC_LOG2N));
 }
 
 /* Butterfly b (< N / 2) of the first radix-2 stage: no twiddles. */
