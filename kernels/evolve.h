@@ -28,11 +28,19 @@ typedef struct {
     real term[8];
 } multiplier_basis;
 
-inline multiplier_basis multiplier_basis_at(real kx, real ky) {
+/* 1 / |k|, 0 at k = 0 (rsqrt, as PoCL computes it) */
+inline real inverse_wavenumber(real kx, real ky) {
     real k2 = kx * kx + ky * ky;
-    real inv_k = k2 > 0.0f ? 1.0f / sqrt_real(k2) : 0.0f; /* rsqrt, as PoCL computes it */
+    return k2 > 0.0f ? 1.0f / sqrt_real(k2) : 0.0f;
+}
+
+inline multiplier_basis multiplier_basis_of(real kx, real ky, real inv_k) {
     multiplier_basis b = {{1.0f, kx * inv_k, ky * inv_k, kx, ky, -kx * kx * inv_k, -ky * ky * inv_k, -kx * ky * inv_k}};
     return b;
+}
+
+inline multiplier_basis multiplier_basis_at(real kx, real ky) {
+    return multiplier_basis_of(kx, ky, inverse_wavenumber(kx, ky));
 }
 
 /* Two real fields in one complex spectrum, A + iB = (M_A + i M_B) h, with M_A + i M_B's real part the weight
@@ -69,12 +77,6 @@ inline cvec evolved_height_at(__global const float* h0, __global const double* o
     __global const float* h = h0 + 4 * WC_LANES * i;
     return evolved_height(cvec_of(vload_real(0, h), vload_real(1, h)), cvec_of(vload_real(2, h), vload_real(3, h)),
                           vload_dreal(i, omega), t);
-}
-
-/* The packed spectrum of a plane's field pair at wave vectors (kx, ky). */
-inline cvec packed_at(plane_multiplier m, real kx, real ky, cvec h) {
-    multiplier_basis basis = multiplier_basis_at(kx, ky);
-    return packed_spectrum(m, &basis, h);
 }
 
 /* Per cascade: the wave-number step 2 pi / patch, the grid spacing, patch_0 / patch_c (cascade 0's grid in

@@ -20,17 +20,24 @@ void inverse_fft_rows_evolved(__global const float* h0, __global const double* o
                               __global cfloat* spectrum) {
     __local cvec line[WC_N];
     cvec height[WC_N / WC_WG];
+    float inv_k[WC_N / WC_WG]; /* what every plane shares: h~, 1 / |k|, the bit-reversed position */
+    int at[WC_N / WC_WG];
     int lid = get_local_id(0), iy = get_group_id(1), c = get_global_id(2);
     if (wave_index_size(iy) > grids[first + c].reach) return; /* the column pass takes this row as zero */
     float dk = grids[first + c].dk, ky = wave_number(iy, dk);
     size_t row = (size_t)(first + c) * WC_N * WC_N + (size_t)iy * WC_N;
-    for (int q = 0; q < WC_N / WC_WG; ++q) height[q] = evolved_height_at(h0, omega, row + lid + q * WC_WG, t);
+    for (int q = 0; q < WC_N / WC_WG; ++q) {
+        int ix = lid + q * WC_WG;
+        height[q] = evolved_height_at(h0, omega, row + ix, t);
+        inv_k[q] = inverse_wavenumber(wave_number(ix, dk), ky);
+        at[q] = bit_reversed(ix);
+    }
     spectrum += ((size_t)c * planes_count * WC_N + iy) * WC_N;
     for (int p = 0; p < planes_count; ++p) {
         plane_multiplier m = plane_multiplier_of(weights[p]);
         for (int q = 0; q < WC_N / WC_WG; ++q) {
-            int ix = lid + q * WC_WG;
-            line[bit_reversed(ix)] = packed_at(m, wave_number(ix, dk), ky, height[q]);
+            multiplier_basis basis = multiplier_basis_of(wave_number(lid + q * WC_WG, dk), ky, inv_k[q]);
+            line[at[q]] = packed_spectrum(m, &basis, height[q]);
         }
         barrier(CLK_LOCAL_MEM_FENCE);
         inverse_fft(line, twiddle, lid, WC_WG);

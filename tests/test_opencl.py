@@ -153,6 +153,25 @@ def test_cascades_in_batches_are_the_same_bits_as_in_one_launch(device, monkeypa
                 assert np.array_equal(a.cascade(c)[name], b.cascade(c)[name]), (c, name)
 
 
+@pytest.mark.parametrize("outputs", [("height",), ("normal", "jacobian")])
+def test_a_frame_transforms_only_its_chosen_cascades(device, monkeypatch, outputs):
+    _, ocean = pair(device, SEAS["jonswap"], cascades=3, size=32)
+    whole = ocean.frame(2.0, outputs)
+    transformed: set[int] = set()
+    transform = opencl.OpenCLBackend._transform
+
+    def recording(self, t, first, count, *args, **kwargs):
+        transformed.update(range(first, first + count))
+        return transform(self, t, first, count, *args, **kwargs)
+
+    monkeypatch.setattr(opencl.OpenCLBackend, "_transform", recording)
+    apart = ocean.frame(2.0, outputs, (0, 2))
+    assert transformed == {0, 2}
+    for c in (0, 2):
+        for name in outputs:
+            assert np.array_equal(apart.cascade(c)[name], whole.cascade(c)[name]), (c, name)
+
+
 def test_coarse_cascades_skip_the_lines_beyond_their_band(device):
     ref, cl = pair(device, SEAS["jonswap"], cascades=3, size=128)
     reach = opencl.cascade_grids(cl.plan)["reach"]

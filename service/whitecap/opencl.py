@@ -178,6 +178,13 @@ class OpenCLBackend:
         firsts = range(hi + 1 - self.batch, lo - self.batch, -self.batch)
         return [(max(first, lo), first + self.batch - max(first, lo)) for first in firsts]
 
+    def _chosen_chunks(self, cascades: tuple[int, ...]) -> list[tuple[int, int]]:
+        """The batches of each run of consecutive chosen cascades, finest first: none of a cascade not chosen."""
+        ordered = sorted(set(cascades), reverse=True)
+        ends = [i for i in range(1, len(ordered)) if ordered[i] != ordered[i - 1] - 1]
+        runs = zip([0, *ends], [*ends, len(ordered)])
+        return [chunk for a, b in runs for chunk in self._chunks(ordered[b - 1], ordered[a])]
+
     def _transform(self, t: float, first: int, count: int, packing: PackingBuffers,
                    height: tuple[cl.Buffer, bool] | None = None) -> None:
         """The inverse FFTs of the packing's fields of cascades first ... into fields_g, or with `height`
@@ -225,7 +232,7 @@ class OpenCLBackend:
         fields = required_fields(outputs | ({"jacobian"} if foam else set()), self.settings.normals,
                                  self.settings.chop)
         packing = self._packing(fields)
-        for first, count in self._chunks(0 if foam else lo, self.cascades - 1 if foam else hi):
+        for first, count in self._chunks(0, self.cascades - 1) if foam else self._chosen_chunks(cascades):
             shown = (max(first, lo), min(first + count, hi + 1))  # the chunk's cascades with outputs
             views = {name: block[shown[0] - lo:shown[1] - lo] for name, block in blocks.items()}
             if not foam and self.fuses_height(outputs):
