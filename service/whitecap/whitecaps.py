@@ -51,7 +51,9 @@ class StrainStatistics:
         if not omegas or not sum(o.size for o in omegas):
             return cls(np.zeros(0), np.zeros((0, 3, 3)))
         omega, power, m = np.concatenate(omegas), np.concatenate(powers), np.concatenate(strains, axis=-1)
-        edges = np.geomspace(omega.min(), omega.max() * (1 + 1e-12), _BINS + 1)
+        moving = omega[omega > 0.0]  # a mode with omega 0 (it never moves) joins the slowest bin
+        low = moving.min() if moving.size else 1.0
+        edges = np.geomspace(low, max(omega.max(), low) * (1 + 1e-12), _BINS + 1)
         bins = np.clip(np.searchsorted(edges, omega, side="right") - 1, 0, _BINS - 1)
         total, diagonal = np.empty((_BINS, 3, 3)), []
         for i in range(3):  # the bins' sums of 2 P m_i m_j, one product at a time: no (3, 3, modes) array
