@@ -166,3 +166,13 @@ def test_strain_covariance_is_the_spectral_sum():
     dxx = np.divide(-c.kx**2, k, out=np.zeros_like(k), where=k > 0)
     statistics = StrainStatistics.of([(c.kx, c.ky, c.power, c.omega)], 1.3)
     assert statistics.weight[:, 0, 0].sum() == pytest.approx(float((2 * c.power * (1.3 * dxx) ** 2).sum()), rel=1e-12)
+
+
+def test_a_mode_that_never_moves_joins_the_slowest_band():
+    kx, ky = np.array([0.1, 0.2, 0.3]), np.array([0.0, 0.1, 0.2])
+    power, omega = np.array([1.0, 2.0, 3.0]), np.array([0.0, 1.0, 2.0])
+    statistics = StrainStatistics.of([(kx, ky, power, omega)], 1.0)
+    moving = StrainStatistics.of([(kx[1:], ky[1:], power[1:], omega[1:])], 1.0)
+    assert np.isclose(statistics.weight.sum(axis=0), moving.weight.sum(axis=0)
+                      + 2.0 * 1.0 * np.outer(*(2 * [[-0.1, 0.0, 0.0]]))).all()  # every mode's strain counted once
+    assert np.all(np.isfinite(statistics.omega)) and statistics.omega.min() < moving.omega.min()
