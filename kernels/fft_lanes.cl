@@ -28,7 +28,7 @@ inline void store_transposed(__local const cvec* x, __global cfloat* out, int fi
         ulong8 z[WC_LANES]; /* (re, im) of the lanes of x[j0 + i], each pair as 64 bits */
         for (int i = 0; i < WC_LANES; ++i) z[i] = as_ulong8(wc_interleave(x[j0 + i].re, x[j0 + i].im));
         __global ulong* to = (__global ulong*)(out + ((size_t)(j0 / WC_LANES) * WC_N + first) * WC_LANES);
-#define WC_STORE_LANE(l) wc_store8((ulong8)WC_ACROSS(z, l), 0, to + (l) * WC_LANES);
+#define WC_STORE_LANE(l) wc_stream8((ulong8)WC_ACROSS(z, l), 0, to + (l) * WC_LANES);
         WC_EACH_LANE(WC_STORE_LANE)
 #undef WC_STORE_LANE
     }

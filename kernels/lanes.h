@@ -6,6 +6,10 @@
 #ifndef WHITECAP_LANES_H
 #define WHITECAP_LANES_H
 
+#ifndef WC_STREAM
+#define WC_STREAM 0
+#endif
+
 /* For the small helpers of the per-texel passes that PoCL would otherwise call, their structs passed through memory */
 #ifdef __clang__
 #define WC_INLINE __attribute__((always_inline)) inline
@@ -33,6 +37,17 @@ WC_PLAIN float16 wc_load16(size_t offset, const __global float* p) { return *(co
 WC_PLAIN void wc_store8(float8 v, size_t offset, __global float* p) { *(__global wc_float8_at4*)(p + 8 * offset) = v; }
 WC_PLAIN void wc_store8(ulong8 v, size_t offset, __global ulong* p) { *(__global wc_ulong8_at8*)(p + 8 * offset) = v; }
 WC_PLAIN void wc_store16(float16 v, size_t offset, __global float* p) { *(__global wc_float16_at4*)(p + 16 * offset) = v; }
+
+/* Stores of whole lines in the order a thread writes them, that nothing reads again while they could be in its
+   caches: with WC_STREAM (a large grid) they bypass the caches, sparing the read of each line that a plain store
+   makes first. p + n offset must be aligned to the vector (32 bytes for float8, 64 for ulong8). */
+#if WC_STREAM
+#define WC_STREAMED(vector, v, at) __builtin_nontemporal_store(v, (__global vector*)(at))
+#else
+#define WC_STREAMED(vector, v, at) (*(__global vector*)(at) = (v))
+#endif
+WC_PLAIN void wc_stream8(float8 v, size_t offset, __global float* p) { WC_STREAMED(float8, v, p + 8 * offset); }
+WC_PLAIN void wc_stream8(ulong8 v, size_t offset, __global ulong* p) { WC_STREAMED(ulong8, v, p + 8 * offset); }
 
 /* (a0, b0, a1, b1, ..., a7, b7) */
 WC_PLAIN float16 wc_interleave(float8 a, float8 b) {
@@ -76,6 +91,7 @@ WC_PLAIN void wc_store_half16_rte(float16 v, size_t offset, __global half* p) {
 #define wc_load16 vload16
 #define wc_store8 vstore8
 #define wc_store16 vstore16
+#define wc_stream8 vstore8
 #define wc_store_half8_rte vstore_half8_rte
 #define wc_store_half16_rte vstore_half16_rte
 #define wc_interleave(a, b) shuffle2(a, b, (uint16)(0, 8, 1, 9, 2, 10, 3, 11, 4, 12, 5, 13, 6, 14, 7, 15))
@@ -90,6 +106,7 @@ WC_PLAIN void wc_store_half16_rte(float16 v, size_t offset, __global half* p) {
 #define vload_dreal wc_load8
 #define vstore_real wc_store8
 #define vstore_half_real wc_store_half8_rte
+#define vstream_real wc_stream8
 #define fabs_real wc_fabs
 #define copysign_real wc_copysign
 #define sqrt_real wc_sqrt
@@ -104,6 +121,7 @@ typedef double dreal;
 #define vload_dreal(offset, p) ((p)[offset])
 #define vstore_real(v, offset, p) ((p)[offset] = (v))
 #define vstore_half_real vstore_half_rte
+#define vstream_real vstore_real
 #define fabs_real fabs
 #define copysign_real copysign
 #define sqrt_real sqrt

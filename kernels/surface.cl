@@ -13,7 +13,7 @@ inline void store1(__global float* out, size_t i, real v, int as_half) {
     if (as_half)
         vstore_half_real(v, 0, (__global half*)out + i);
     else
-        vstore_real(v, 0, out + i);
+        vstream_real(v, 0, out + i);
 }
 
 inline void store_float3(__global float* out, size_t i, float3 v, int as_half) {
@@ -37,8 +37,7 @@ inline void store3(__global float* out, size_t i, vec3 v, int as_half) {
         wc_store_half16_rte(head, 0, (__global half*)out + at);
         wc_store_half8_rte(tail, 0, (__global half*)out + at + 16);
     } else {
-        wc_store16(head, 0, out + at);
-        wc_store8(tail, 0, out + at + 16);
+        wc_stream8(head.lo, 0, out + at), wc_stream8(head.hi, 1, out + at), wc_stream8(tail, 2, out + at);
     }
 #endif
 }

@@ -26,6 +26,7 @@ from whitecap.schema import kernel_defines
 STAGE_SOURCES = ("foam.cl", "surface.cl")  # the passes after the FFT, the same for every strategy
 WORK_GROUP = 256  # the groups strategy's work-items per line, at most
 LANES = 8  # lines per work-item of the lanes strategy: float8, a 32-byte AVX register
+STREAM_FROM = 1024  # the lanes strategy's N from which its stores of the spectrum and the outputs bypass the caches
 ENV = "WHITECAP_FFT"
 
 
@@ -255,7 +256,8 @@ class Lanes(FFTStrategy):
                    "inverse_fft_rows_to_height_lanes": LanesHeightArgs}
 
     def defines(self) -> dict[str, int]:
-        return {**super().defines(), "WC_PLANES": len(PAIRS)}
+        # from 1024², the spectrum and the outputs outgrow the caches: stream them (kernels/lanes.h)
+        return {**super().defines(), "WC_PLANES": len(PAIRS), "WC_STREAM": int(self.size >= STREAM_FROM)}
 
     def fuses_height(self, outputs: frozenset[str]) -> bool:
         return outputs == frozenset({"height"})
