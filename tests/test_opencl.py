@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from helpers import rms_angle_degrees, rms_relative
-from whitecap import opencl
+from whitecap import opencl, strategies
 from whitecap.errors import WhitecapError
 from whitecap.ocean import Ocean
 from whitecap.runtime import choose_device
@@ -170,6 +170,22 @@ def test_a_frame_transforms_only_its_chosen_cascades(device, monkeypatch, output
     for c in (0, 2):
         for name in outputs:
             assert np.array_equal(apart.cascade(c)[name], whole.cascade(c)[name]), (c, name)
+
+
+def test_stores_that_bypass_the_caches_give_the_same_bits(each_device, monkeypatch):
+    """The large grids' streamed stores (lanes strategy), tried at a small N."""
+    sea, settings = SEAS["jonswap"], {"size": 64, "patch": 500.0, "cascades": 2}
+    plain = Ocean(sea, device=each_device, **settings)
+    monkeypatch.setattr(strategies, "STREAM_FROM", 64)
+    streamed = Ocean(sea, device=each_device, **settings)
+    if streamed.backend.strategy.name == "lanes":
+        assert streamed.backend.strategy.defines()["WC_STREAM"] == 1
+    for outputs in (OUTPUTS, ("height", "displacement", "normal", "jacobian")):
+        for half in (False, True):
+            a, b = plain.frame(3.0, outputs, half=half), streamed.frame(3.0, outputs, half=half)
+            for c in (0, 1):
+                for name in outputs:
+                    assert np.array_equal(a.cascade(c)[name], b.cascade(c)[name]), (c, name, half)
 
 
 def test_coarse_cascades_skip_the_lines_beyond_their_band(device):
