@@ -12,6 +12,7 @@ from stress_scale import scaled
 pytestmark = [pytest.mark.stress, pytest.mark.alone]
 WARM_UP = 100
 KB_PER_CHANGE = 1.5  # the bound, 1.5 MB over 1 000 changes: keeping every version cost 2.9 kB each here
+MAX_WINDOWS = 8
 SEAS = ({"spectrum": "jonswap", "wind_speed": 9.0, "fetch": 5e4}, {"spectrum": "jonswap", "hs": 1.5, "tp": 7.0})
 
 
@@ -22,10 +23,11 @@ def grown_kb(service, changes: int, warm_up: int = WARM_UP) -> int:
                 answer = http.put("/v1/sea", json=SEAS[i % 2])
                 assert answer.status_code == 200, answer.text
 
+        start = http.get("/v1/sea").json()["version"]
         change(warm_up)
         before = memory_kb(service.process.pid)
         change(changes)
-        assert http.get("/v1/sea").json()["version"] == warm_up + changes
+        assert http.get("/v1/sea").json()["version"] == start + warm_up + changes
     return memory_kb(service.process.pid) - before
 
 
@@ -37,7 +39,11 @@ def test_a_thousand_sea_changes_keep_memory_bounded(tmp_path):
 
 
 def test_sea_changes_on_opencl_keep_memory_bounded(tmp_path, device):
-    changes = scaled(300)
+    """The driver's and the allocator's pools grow over the first thousand or so changes (2 MB here), then
+    stop: a window of changes that grows less than the bound must come within MAX_WINDOWS. Memory kept
+    per change (a leak) would grow every window by as much."""
+    window, grown = scaled(250), []
     with serving(tmp_path, device, "--size", "16") as service:
-        grown = grown_kb(service, changes, warm_up=3 * WARM_UP)  # the driver's pools fill over the first ~300
-    assert grown < KB_PER_CHANGE * changes, f"{grown} kB over {changes} changes"
+        while len(grown) < MAX_WINDOWS and (not grown or grown[-1] >= KB_PER_CHANGE * window):
+            grown.append(grown_kb(service, window, warm_up=0 if grown else WARM_UP))
+    assert grown[-1] < KB_PER_CHANGE * window, f"kB grown in each window of {window} changes: {grown}"
