@@ -61,6 +61,11 @@ inline void store_rows(__local const cvec* x, __global float* out, size_t re_at,
    pass 1 skips those columns and pass 2 takes them as zero. */
 inline int beyond_reach(int x0, int reach) { return x0 > reach && x0 + WC_LANES - 1 < WC_N - reach; }
 
+/* Work-item g of n takes lane group interleaved(g, n): the even ones the first half, the odd ones the second, so
+   that each half of the work-items (PoCL's threads take runs of consecutive ones) has its share of the costly
+   groups (two planes at kx <= N / 2, none beyond a coarse cascade's reach) and of the cheap ones. */
+inline int interleaved(int g, int n) { return (g & 1) ? (n + 1) / 2 + g / 2 : g / 2; }
+
 /* Global size (N / WC_LANES, count): lanes are the columns x0 + l. In lane-group blocks (g = x0 / L):
    h0 and omega as evolve.h reads them at group g N + ky; spectrum: (P, N, N), plane p in lane-group blocks of y.
    Bit p of hermitian: plane p holds one real field, so its spectrum is Hermitian and its column
@@ -71,7 +76,7 @@ void inverse_fft_columns_evolved_lanes(__global const float* h0, __global const 
                                        __constant float16* weights, __global const cfloat* twiddle,
                                        __global cfloat* spectrum, const int hermitian) {
     __local cvec lines[WC_PLANES][WC_N];
-    int x0 = get_global_id(0) * WC_LANES, c = get_global_id(1);
+    int x0 = interleaved(get_global_id(0), get_global_size(0)) * WC_LANES, c = get_global_id(1);
     int wanted = x0 <= WC_N / 2 ? (1 << planes_count) - 1 : ((1 << planes_count) - 1) & ~hermitian;
     int reach = grids[first + c].reach;
     if (!wanted || beyond_reach(x0, reach)) return; /* pass 2 takes them as zero */
