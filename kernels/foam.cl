@@ -22,8 +22,11 @@ __kernel void texel_strain(__global const float* fields, const int cascade_strid
     vstore_real(g.scale * g.dy.x, 0, out + 3 * plane);
 }
 
-/* x mod N for x >= 0, exactly as fmod (every step is exact in double), but in plain vectorisable operations. */
-inline double wrapped(double x) { return x - WC_N * floor(x * (1.0 / WC_N)); }
+/* x mod N for x >= 0, exactly as fmod (every step is exact in double), in plain operations (a truncation is
+   the floor of x >= 0), which PoCL's CPU device inlines where it would call its floor and fmod. */
+inline double wrapped(double x) { return x - WC_N * (double)(long)(x * (1.0 / WC_N)); }
+
+inline float4 lerp4(float4 a, float4 b, float t) { return a + (b - a) * t; }
 
 inline float4 texel_of(__global const float* planes, int iy, int ix) {
     size_t i = (size_t)iy * WC_N + ix, plane = (size_t)WC_N * WC_N;
@@ -36,8 +39,8 @@ inline float4 resampled(__global const float* planes, double ratio, int ix, int 
     double u = wrapped(ix * ratio), v = wrapped(iy * ratio);
     int i0 = (int)u, j0 = (int)v, i1 = (i0 + 1) & mask, j1 = (j0 + 1) & mask;
     float fu = (float)(u - i0), fv = (float)(v - j0);
-    return mix(mix(texel_of(planes, j0, i0), texel_of(planes, j0, i1), fu),
-               mix(texel_of(planes, j1, i0), texel_of(planes, j1, i1), fu), fv);
+    return lerp4(lerp4(texel_of(planes, j0, i0), texel_of(planes, j0, i1), fu),
+                 lerp4(texel_of(planes, j1, i0), texel_of(planes, j1, i1), fu), fv);
 }
 
 /* The texel strain of cascades first ... first + count - 1 (texels, as texel_strain wrote it) at cascade 0's
@@ -75,7 +78,7 @@ __kernel void accumulate_foam(__global const float* strain, const float2 range, 
     int i = get_global_id(1) * WC_N + get_global_id(0) * WC_LANES;
     real source = breaking(whole_jacobian(strain, i), range);
     if (modes.x)
-        vstore_real(modes.x == 1 ? fmax(decay * vload_real(0, history0 + i), source) : source, 0, history0 + i);
+        vstore_real(modes.x == 1 ? fmax_real(decay * vload_real(0, history0 + i), source) : source, 0, history0 + i);
     if (modes.y)
-        vstore_real(modes.y == 1 ? fmax(decay * vload_real(0, history1 + i), source) : source, 0, history1 + i);
+        vstore_real(modes.y == 1 ? fmax_real(decay * vload_real(0, history1 + i), source) : source, 0, history1 + i);
 }
