@@ -50,7 +50,7 @@ def plot(results: list[Result], machine: Machine, sea: str, path: Path) -> Path:
     for y, error in enumerate(errors):
         accuracy.annotate(f"{error:.1e}", (error, y), xytext=(4, 0), textcoords="offset points", va="center",
                           fontsize=8)
-    accuracy.set(xscale="log", xlabel="RMS height error / σ_h, against float64 at the same N (worst N)",
+    accuracy.set(xscale="log", xlabel="RMS height error / σ_h,\nagainst float64 at the same N (worst N)",
                  title="How accurate: rounding against float64")
     if errors:
         accuracy.set_xlim(min(errors) / 10, max(errors) * 30)  # room for the labels
