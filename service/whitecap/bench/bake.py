@@ -17,6 +17,7 @@ from whitecap.bench.run import installed, one_line
 from whitecap.bench.table import ms
 from whitecap.bench.targets import Target
 from whitecap.bench.throughput import Throughput
+from whitecap.bench.timing import cpu_per_frame_ms, files_rate
 from whitecap.config import OceanConfig
 
 BAKE_SIZE = 512
@@ -53,8 +54,8 @@ def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, si
         with tempfile.TemporaryDirectory(prefix="whitecap-bench-bake-") as folder:
             toml = Path(folder) / "ocean.toml"
             toml.write_text(toml_text(bake_config(config, size).as_dict()))
-            _watched(Path(folder) / "warm", toml, device, compression, 2, 0)  # the kernel cache warm, as a
-            # user's second bake finds it
+            # a first bake warms the kernel cache, as a user's second bake finds it
+            _watched(Path(folder) / "warm", toml, device, compression, 2, 0)
             run = _watched(Path(folder) / "bake", toml, device, compression, WATCHED * frames, frames)
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
@@ -104,12 +105,10 @@ def _watched(out: Path, config: Path, device: str, compression: str, frames: int
     files = _frame_files(out)
     stamps = sorted(p.stat().st_mtime_ns for p in files)[skip:]
     size = sum(p.stat().st_size for p in files) / frames
-    if len(stamps) < 3 or stamps[-1] <= stamps[0]:
+    fps = files_rate(stamps)
+    if fps is None:
         return _Run(seconds, None, None, size, f"{len(stamps)} frames after the first {skip}")
-    after = [(n, c) for n, c in seen if n >= skip]
-    cpu_ms = (1e3 * (after[-1][1] - after[0][1]) / (after[-1][0] - after[0][0])
-              if len(after) >= 2 and after[-1][0] > after[0][0] else None)
-    return _Run(seconds, (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9), cpu_ms, size)
+    return _Run(seconds, fps, cpu_per_frame_ms([(n, c) for n, c in seen if n >= skip]), size)
 
 
 def _frame_files(out: Path) -> list[Path]:

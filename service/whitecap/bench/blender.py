@@ -15,6 +15,7 @@ import tempfile
 from dataclasses import dataclass
 
 from whitecap.bench.run import installed
+from whitecap.bench.timing import cpu_per_frame_ms, files_rate
 
 STALL_S = 30.0  # the child gives up once no frame has been finished for this long
 RESOLUTIONS = (22, 23)  # Blender's grid is resolution² per side: 484 and 529 bracket 512
@@ -93,22 +94,15 @@ def blender_bake(resolution: int, frames: int) -> BlenderBake:
         last = (run.stderr.strip().splitlines() or [f"exit status {run.returncode}"])[-1]
         return BlenderBake(size, None, f"failed: {last}")
     stamps = report["stamps_ns"]
-    if report["files"] < frames or len(stamps) < 3 or stamps[-1] <= stamps[0]:
+    fps = files_rate(stamps)
+    if report["files"] < frames or fps is None:
         return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked "
                                        f"(none for {STALL_S:g} s)")
-    fps = (len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-9)
-    cpu_ms = _cpu_per_frame_ms(report.get("cpu", []))
+    cpu_ms = cpu_per_frame_ms(report.get("cpu", []))  # from its first frame on: start-up left out
     cpu = "" if cpu_ms is None else f", {cpu_ms:.1f} ms of CPU per frame"
     return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, disp + normal + foam RGBA half ZIP "
                                   f"(no fsync; whitecap's bake fsyncs every file); {1e3 / fps:.1f} ms/frame{cpu} "
                                   f"over {len(stamps)} frames", cpu_ms)
-
-
-def _cpu_per_frame_ms(seen: list[list[float]]) -> float | None:
-    """From (frames finished, process CPU s) at each poll that saw a new frame: the first frame's start-up left out."""
-    if len(seen) < 2 or seen[-1][0] <= seen[0][0]:
-        return None
-    return 1e3 * (seen[-1][1] - seen[0][1]) / (seen[-1][0] - seen[0][0])
 
 
 def _report(stdout: str) -> dict | None:

@@ -4,7 +4,7 @@ distribution-free confidence interval, repeats until the median is stable or the
 import math
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 
@@ -94,3 +94,18 @@ def _done(samples: list[float], spent: float, budget: Budget) -> bool:
     if len(samples) >= budget.floor_repeats and spent >= budget.max_seconds:
         return True
     return len(samples) >= budget.min_repeats and spent >= budget.seconds and is_stable(samples, budget.tolerance)
+
+
+def files_rate(stamps_ns: Sequence[int]) -> float | None:
+    """Frames/s from the write times of a run's files, in order; None from fewer than three or no time between."""
+    if len(stamps_ns) < 3 or stamps_ns[-1] <= stamps_ns[0]:
+        return None
+    return (len(stamps_ns) - 1) / ((stamps_ns[-1] - stamps_ns[0]) * 1e-9)
+
+
+def cpu_per_frame_ms(seen: Sequence[Sequence[float]]) -> float | None:
+    """From (frames finished, process CPU s) at each poll that saw a new frame, the CPU between the first
+    poll and the last per frame finished between them; None without two polls that far apart."""
+    if len(seen) < 2 or seen[-1][0] <= seen[0][0]:
+        return None
+    return 1e3 * (seen[-1][1] - seen[0][1]) / (seen[-1][0] - seen[0][0])
