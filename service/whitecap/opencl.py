@@ -208,14 +208,12 @@ class OpenCLBackend:
         writes, the others add. Each cascade's strain at its own texels goes into partial_g first, which
         holds nothing between one transform and the next."""
         n = self.size
-        common = self._common(packing)
         self.runtime.record("foam strain", launch(
             self.runtime.queue, self.texel_strain, Geometry((n // self.lanes, n, count)),
-            TexelStrainArgs(common["fields"], common["cascade_stride"], common["grids"], first, common["slots"],
-                            common["chop"], common["spectral"], self.partial_g)))
+            TexelStrainArgs(**self._common(packing), first=first, texels=self.partial_g)))
         self.runtime.record("foam strain", launch(
             self.runtime.queue, self.sum_strain, Geometry((n // self.lanes, n)),
-            StrainArgs(self.partial_g, common["grids"], first, count, first + count == self.cascades,
+            StrainArgs(self.partial_g, self.spectrum.grids, first, count, first + count == self.cascades,
                        self.strain_g)))
         self.launches += 2
 
