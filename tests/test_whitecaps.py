@@ -173,6 +173,6 @@ def test_a_mode_that_never_moves_joins_the_slowest_band():
     power, omega = np.array([1.0, 2.0, 3.0]), np.array([0.0, 1.0, 2.0])
     statistics = StrainStatistics.of([(kx, ky, power, omega)], 1.0)
     moving = StrainStatistics.of([(kx[1:], ky[1:], power[1:], omega[1:])], 1.0)
-    assert np.isclose(statistics.weight.sum(axis=0), moving.weight.sum(axis=0)
-                      + 2.0 * 1.0 * np.outer(*(2 * [[-0.1, 0.0, 0.0]]))).all()  # every mode's strain counted once
+    still = np.array([-0.1, 0.0, 0.0])  # chop (-kx² / k, -ky² / k, -kx ky / k) of the mode at omega 0
+    assert np.allclose(statistics.weight.sum(axis=0), moving.weight.sum(axis=0) + 2.0 * np.outer(still, still))
     assert np.all(np.isfinite(statistics.omega)) and statistics.omega.min() < moving.omega.min()
