@@ -24,6 +24,15 @@ NOW_WAIT_S = 10.0  # a "now" request the loop has not answered by then gets a 50
 STALLED_AFTER_S = 2.0  # with consumers, no tick for this long (and five tick periods) is a stalled loop
 
 
+@dataclass(frozen=True)
+class _Waiting:
+    """A request for the present, with the clock and sea versions it was made under."""
+    demand: Demand
+    future: asyncio.Future
+    clock_version: int
+    sea_version: int
+
+
 @dataclass(eq=False)
 class Subscriber:
     id: int
@@ -54,7 +63,7 @@ class LiveLoop:
         self.latest: Frame | None = None
         self._latest_clock = -1
         self._latest_wall = -math.inf
-        self._waiting: list[tuple[Demand, asyncio.Future]] = []
+        self._waiting: list[_Waiting] = []
         self._wake = asyncio.Event()
         self._ids = itertools.count(1)
         self._last_start = -math.inf
@@ -106,7 +115,7 @@ class LiveLoop:
         if self._current(demand):
             return self.latest  # type: ignore[return-value]
         future: asyncio.Future = asyncio.get_running_loop().create_future()
-        self._waiting.append((demand, future))
+        self._waiting.append(_Waiting(demand, future, self.clock.version, self.sim.sea_version))
         self.wake()
         try:
             return await asyncio.wait_for(future, NOW_WAIT_S)
@@ -118,7 +127,7 @@ class LiveLoop:
 
     def demand(self) -> dict[int, frozenset[str]]:
         ring = {c: frozenset(self.ring_channels) for c in range(self.sim.cascade_count)} if self.ring else {}
-        return merge([ring, *(s.view.demand for s in self.subscribers.values()), *(d for d, _ in self._waiting)])
+        return merge([ring, *(s.view.demand for s in self.subscribers.values()), *(w.demand for w in self._waiting)])
 
     @property
     def tick_rate(self) -> float:
@@ -142,9 +151,9 @@ class LiveLoop:
         if self._task is not None:
             self._task.cancel()
             await asyncio.gather(self._task, return_exceptions=True)
-        for _, future in self._waiting:
-            if not future.done():
-                future.set_exception(RuntimeError("the service is shutting down"))
+        for waiting in self._waiting:
+            if not waiting.future.done():
+                waiting.future.set_exception(RuntimeError("the service is shutting down"))
         self._waiting.clear()
 
     async def _run(self) -> None:
@@ -231,20 +240,23 @@ class LiveLoop:
         self._resolve_waiting(frame)
 
     def _resolve_waiting(self, frame: Frame) -> None:
+        """Answers the requests this frame holds, and that came before it began: a tick that started
+        before a clock or sea change does not answer a request made after it."""
         still = []
-        for demand, future in self._waiting:
-            if future.done():
+        for waiting in self._waiting:
+            if waiting.future.done():
                 continue
-            if covers(frame.demand, demand):
-                future.set_result(frame)
+            if (covers(frame.demand, waiting.demand) and self._latest_clock >= waiting.clock_version
+                    and frame.sea_version >= waiting.sea_version):
+                waiting.future.set_result(frame)
             else:
-                still.append((demand, future))
+                still.append(waiting)
         self._waiting = still
 
     def _fail_waiting(self, error: Exception) -> None:
-        for _, future in self._waiting:
-            if not future.done():
-                future.set_exception(error)
+        for waiting in self._waiting:
+            if not waiting.future.done():
+                waiting.future.set_exception(error)
         self._waiting = []
 
     def health(self) -> dict:
