@@ -146,6 +146,7 @@ def test_a_clock_change_reaches_every_follower_and_live_frames_match(displays):
 
 def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
     before = tiles_of(displays.followers[0], 12.5)
+    versions = [read(follower, "/v1/sea")["version"] for follower in displays.followers]
     displays.leader.process.kill()
     displays.leader.process.wait()
     for follower in displays.followers:
@@ -162,10 +163,10 @@ def test_followers_outlive_their_leader_and_pick_up_a_restarted_one(displays):
                    "the follower takes up the restarted leader", lambda: follow_state(follower))
     with displays.leader.client(TOKEN) as leader:
         changed = leader.set_sea({"spectrum": "jonswap", "wind_speed": 14.0, "fetch": 2e5})
-    for follower in displays.followers:
+    for follower, version in zip(displays.followers, versions):
         wait_until(lambda: same_sea(follower, changed), CHANGE_SECONDS, "a change of the restarted leader arrives",
                    lambda: follow_state(follower))
-        assert read(follower, "/v1/sea")["version"] > changed["version"]  # its own count keeps rising
+        assert read(follower, "/v1/sea")["version"] > version  # its own count keeps rising, the leader's restarted
         assert [tile[:2] for tile in tiles_of(follower, 12.5)] == [tile[:2] for tile in tiles_of(displays.leader, 12.5)]
 
 
