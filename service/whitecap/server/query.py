@@ -92,11 +92,10 @@ class _Cells:
 
     def __init__(self, tiles: tuple[np.ndarray, ...], patches: tuple[float, ...], x: np.ndarray, y: np.ndarray) -> None:
         n, components = tiles[0].shape[0], tiles[0].shape[2]
-        wrap = n - 1  # N is a power of two: i & wrap is i % N for the texel indices, never negative
-        patch = np.asarray(patches)[:, None]
-        scale = n / patch
+        wrap = n - 1  # N is a power of two: i & wrap is i mod N, negative i included (two's complement)
+        scale = n / np.asarray(patches)[:, None]
         self.scale = scale[:, None]
-        u, v = np.mod(x, patch) * scale, np.mod(y, patch) * scale
+        u, v = x * scale, y * scale  # texels, unwrapped: the indices wrap, not the positions (np.mod is slow)
         cu, cv = np.floor(u), np.floor(v)
         i0, j0 = cu.astype(np.intp) & wrap, cv.astype(np.intp) & wrap
         self.fv = (v - cv)[:, None]

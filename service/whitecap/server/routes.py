@@ -165,8 +165,7 @@ async def point_query(request: Request, body: query.QueryBody) -> Response:
         raise WhitecapError("body.points", f"at most {service.limits.max_points} points per call "
                                            f"(--max-points), got {len(body.points)}")
     demand = {c: query.OUTPUTS for c in range(service.sim.cascade_count)}
-    frame = await service.frame(body.t, demand)
-    content = await asyncio.to_thread(lambda: query.encode(query.answer(frame, body.points)))
+    content = await service.with_frame(body.t, demand, lambda frame: query.encode(query.answer(frame, body.points)))
     return Response(content, media_type="application/json")
 
 

@@ -1,10 +1,12 @@
 """One running service: the simulation, its shared clock, the live loop and the shared-memory ring."""
 
+import asyncio
 import hashlib
 import json
 import time
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
+from typing import TypeVar
 
 from whitecap.config import OceanConfig
 from whitecap.errors import WhitecapError
@@ -18,6 +20,8 @@ from whitecap.server.options import ServiceOptions
 from whitecap.server.ring import RingGeometry, ShmRing
 from whitecap.server.simulation import Demand, Simulation
 from whitecap.server.wallclock import make_clock
+
+T = TypeVar("T")
 
 
 class Service:
@@ -86,6 +90,15 @@ class Service:
             yield
         finally:
             self._pending -= 1
+
+    async def with_frame(self, t: float | None, demand: Demand, use: Callable[[Frame], T]) -> T:
+        """use(frame) off the event loop: at an explicit t on the archive lane, in the same call that
+        finds the frame (one thread hop, not two); now on a worker thread once the live loop has it."""
+        async with self._admitted():
+            if t is None:
+                frame = await self.live().frame_now(demand)
+                return await asyncio.to_thread(use, frame)
+            return await self.sim.call_archive(lambda: use(self.sim.compute_at(t, demand)))
 
     async def frame(self, t: float | None, demand: Demand) -> Frame:
         """The frame at an explicit t (deterministic, archive ocean) or now (the live loop's)."""
