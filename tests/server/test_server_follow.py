@@ -17,6 +17,7 @@ from helpers import wait_until
 from service_process import SEA, ServiceProcess
 from whitecap_client import ShmReader, Stream, WhitecapError
 
+from whitecap.bench.displays import point_queries
 from whitecap.cli import build_parser
 from whitecap.config import ConfigError
 from whitecap.server.command import options_from_args
@@ -109,6 +110,16 @@ def test_a_sea_change_reaches_every_follower_which_then_serves_the_same_tiles(di
         assert tiles_of(follower, 12.5) == tiles_of(displays.leader, 12.5)  # bytes, ETags, sea versions
         assert httpx.post(follower.url + "/v1/query", json=body).content == \
             httpx.post(displays.leader.url + "/v1/query", json=body).content
+
+
+def test_the_bench_times_point_queries_on_a_leader_and_a_follower_and_compares_their_bytes(displays):
+    for follower in displays.followers:
+        wait_until(lambda: following(follower), START_SECONDS, "the follower connects", lambda: follow_state(follower))
+    rows = point_queries({"leader": displays.leader.url, "follower": displays.followers[0].url}, 3, "cpu")
+    assert [r.what.split(", ")[2:] for r in rows] == [["leader", "a repeated t"], ["leader", "now"],
+                                                      ["follower", "a repeated t"], ["follower", "now"]]
+    assert all(len(r.seconds) == 3 and min(r.seconds) > 0 for r in rows)
+    assert rows[2].agrees is True and "the same bytes as the leader's: yes" in rows[2].detail
 
 
 def test_a_follower_sends_changes_to_its_leader(displays):

@@ -8,6 +8,7 @@ with two followers: how long a sea change takes to reach them, and point queries
 
 import argparse
 import asyncio
+import http.client
 import json
 import os
 import socket
@@ -16,6 +17,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.parse
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -233,30 +235,50 @@ def sea_changes(leader: httpx.Client, followers: list[httpx.Client], changes: in
             Latency(f"clock change at every follower ({where})", device, tuple(clock))]
 
 
-def point_queries(services: dict[str, httpx.Client], count: int, device: str) -> list[Latency]:
+def point_queries(services: dict[str, str], count: int, device: str) -> list[Latency]:
     """1 000 points per request on a warm service: at a repeated t (its frame cached), and now. Each
     request is encoded as it is sent, as a physics host's would be (orjson: the json module alone took
-    a millisecond of the round trip); every service after the first is compared with it, byte for byte."""
+    a millisecond of the round trip), over one kept-alive connection of the standard library's
+    http.client, the leanest client there is here (httpx added 0.7 ms reading the 200 kB answer); every
+    service after the first is compared with it, byte for byte."""
     points = np.random.default_rng(1).uniform(-2000.0, 2000.0, (POINTS, 2)).tolist()
     rows, first = [], {}
-    for name, http in services.items():
-        for label, when in (("a repeated t", {"t": 12.5}), ("now", {})):
-            body = {"points": points, **when}
-            answer = _post_json(http, "/v1/query", body).content  # warm
-            first.setdefault(label, answer)
-            times = []
-            for _ in range(count):
-                start = time.perf_counter()
-                _post_json(http, "/v1/query", body).raise_for_status()
-                times.append(time.perf_counter() - start)
-            agrees = None if label == "now" or not rows else answer == first[label]
-            detail = "" if agrees is None else f"the same bytes as the leader's: {'yes' if agrees else 'NO'}"
-            rows.append(Latency(f"point query, {POINTS} points, {name}, {label}", device, tuple(times), detail, agrees))
+    for name, url in services.items():
+        with _kept_alive(url) as post:
+            for label, when in (("a repeated t", {"t": 12.5}), ("now", {})):
+                body = {"points": points, **when}
+                answer = post("/v1/query", body)  # warm
+                first.setdefault(label, answer)
+                times = []
+                for _ in range(count):
+                    start = time.perf_counter()
+                    post("/v1/query", body)
+                    times.append(time.perf_counter() - start)
+                agrees = None if label == "now" or not rows else answer == first[label]
+                detail = "" if agrees is None else f"the same bytes as the leader's: {'yes' if agrees else 'NO'}"
+                rows.append(Latency(f"point query, {POINTS} points, {name}, {label}", device, tuple(times), detail,
+                                    agrees))
     return rows
 
 
-def _post_json(http: httpx.Client, path: str, body: dict) -> httpx.Response:
-    return http.post(path, content=orjson.dumps(body), headers={"content-type": "application/json"})
+@contextmanager
+def _kept_alive(url: str) -> Iterator[Callable[[str, dict], bytes]]:
+    """post(path, body) -> the answer's bytes, over one connection to the service at url."""
+    parts = urllib.parse.urlsplit(url)
+    connection = http.client.HTTPConnection(parts.hostname, parts.port, timeout=60)
+
+    def post(path: str, body: dict) -> bytes:
+        connection.request("POST", path, body=orjson.dumps(body), headers={"content-type": "application/json"})
+        response = connection.getresponse()
+        content = response.read()
+        if response.status != 200:
+            raise RuntimeError(f"POST {url}{path}: {response.status} {content[:200]!r}")
+        return content
+
+    try:
+        yield post
+    finally:
+        connection.close()
 
 
 def measure_following(config: OceanConfig, device: str, changes: int = 5, queries: int = 100,
@@ -276,7 +298,7 @@ def measure_following(config: OceanConfig, device: str, changes: int = 5, querie
             rows = sea_changes(clients[0], clients[1:], changes, device)
             progress(f"point queries on the leader and a follower on {device}")
             clients[0].put("/v1/clock", json={"paused": False})
-            return rows + point_queries({"leader": clients[0], "follower": clients[1]}, queries, device)
+            return rows + point_queries({"leader": leader.url, "follower": followers[0].url}, queries, device)
         finally:
             for client in clients:
                 client.close()

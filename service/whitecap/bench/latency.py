@@ -33,4 +33,5 @@ def latency_table(rows: list[Latency]) -> Table:
     body = tuple((r.what, r.device, ms(r.p50_ms), ms(r.p99_ms), str(len(r.seconds)), r.detail) for r in rows)
     return Table("Several displays: latency (ms)", ("what", "device", "p50", "p99", "n", "detail"), body,
                  ("sea change: from the PUT to the leader until every follower serves the new sea version. "
-                  "point query: one POST of 1 000 points, encoded per request, to its answer.",))
+                  "point query: one POST of 1 000 points, encoded per request, to its answer, over one kept-alive "
+                  "http.client connection.",))
