@@ -132,23 +132,28 @@ def fan_out(service: ServiceProcess, device: str, epoch: float, count: int, seco
                       latency_ticks=latency * ticks)
 
 
-async def _send_until(writer: asyncio.StreamWriter, message: bytes, end: float) -> None:
+async def _send_in_step(writers: list[asyncio.StreamWriter], message: bytes, end: float) -> None:
+    """Each message to every reader before the next, as the service's stream sends each frame to all
+    its subscribers: the slowest reader paces the rest, so every reader's rate is the fair share of
+    what the socket carries (a sender per reader, each as fast as its own socket took it, starved some
+    readers of 32 while others took ten times as many). A reader that goes leaves the rest."""
     head = LENGTH.pack(len(message))
-    try:
-        while time.time() < end:
+    live = list(writers)
+    while live and time.time() < end:
+        for writer in live:
             writer.write(head)
             writer.write(message)
-            await writer.drain()
-    except ConnectionError:  # the reader's window has closed: it has gone
-        pass
-    writer.close()
+        drained = await asyncio.gather(*(w.drain() for w in live), return_exceptions=True)
+        live = [w for w, done in zip(live, drained) if not isinstance(done, ConnectionError)]
+    for writer in writers:
+        writer.close()
 
 
 async def _serve_messages(listener: socket.socket, procs: list[subprocess.Popen], message: bytes,
                           seconds: float) -> None:
-    """A sender on an event loop, as the service's is: each reader gets the same buffer, written as fast
-    as its socket takes it. The window opens once every reader is connected and has its first message
-    in (each says so), so that none is still starting inside it."""
+    """A sender on an event loop, as the service's is: each reader gets the same buffer. The window
+    opens once every reader is connected and has its first message in (each says so), so that none is
+    still starting inside it."""
     writers: list[asyncio.StreamWriter] = []
     connected = asyncio.Event()
 
@@ -159,11 +164,11 @@ async def _serve_messages(listener: socket.socket, procs: list[subprocess.Popen]
 
     server = await asyncio.start_server(accept, sock=listener)
     await asyncio.wait_for(connected.wait(), CONNECT_S)
-    end = time.time() + 2 * CONNECT_S + seconds  # a bound only: each sender stops when its reader goes
-    senders = asyncio.gather(*(_send_until(w, message, end) for w in writers))
+    end = time.time() + 2 * CONNECT_S + seconds  # a bound only: the sender stops when its readers go
+    sender = asyncio.ensure_future(_send_in_step(writers, message, end))
     await asyncio.wait_for(asyncio.to_thread(ready, procs), CONNECT_S)
     start_window(procs)
-    await senders
+    await sender
     server.close()
 
 
@@ -179,8 +184,8 @@ def socket_bound(count: int, seconds: float, size: int = SIZE) -> Throughput:
         found = results(procs)
     rates = [r["rate"] for r in found]
     return Throughput(what, "cpu", min(rates),
-                      f"slowest reader; median {statistics.median(rates):.1f}; the sender as fast as each socket "
-                      f"takes it, no compute; CPU: sender {sender_cpu:.2f}, readers "
+                      f"slowest reader; median {statistics.median(rates):.1f}; each message to every reader "
+                      f"in step, no compute; CPU: sender {sender_cpu:.2f}, readers "
                       f"{sum(r['cpu'] for r in found):.2f} cores")
 
 

@@ -105,8 +105,8 @@ THROUGHPUT_NOTES = (  # (first word of the rows it speaks of, note)
              "disk's own bound for that bake."),
     ("stream", "stream: frames each subscriber process received (the slowest one), asking for 60 Hz, on one "
                "window; latency: UTC at receipt - the frame's t on the service's wall clock."),
-    ("loopback", "loopback socket: the same messages to as many reader processes, as fast as each socket takes "
-                 "them, nothing computed nor parsed: the bound the socket itself sets on this machine."),
+    ("loopback", "loopback socket: the same messages to as many reader processes, each to every reader before the "
+                 "next, nothing computed nor parsed: the bound the socket itself sets on this machine."),
     ("EXR", "EXR encode only: not a measured rate but a bound, cores / the CPU time (every thread of the process) "
             "that one encode of a baked frame's file costs."),
     ("Blender", f"Blender: its Ocean bake through bpy, marginal rate from the files' times and CPU per frame from "
