@@ -7,11 +7,12 @@ from whitecap.bench.codecs import codec_bound, codec_table, measure_codecs
 from whitecap.config import load_config
 
 
-def test_the_codec_bound_times_a_real_frames_file_on_openexrs_pool():
+def test_the_codec_bound_times_a_real_frames_file_encoded_as_the_bake_encodes_it():
     row = codec_bound(load_config(None), "cpu", "zip", size=64, repeats=3)
     assert row.what == "EXR encode only, 64², all outputs, half (zip)"
     assert row.fps is not None and row.fps > 0 and row.cpu_ms > 0, row.detail
-    assert f"on OpenEXR's {OpenEXR.global_thread_count()} threads" in row.detail and "ms of CPU per file" in row.detail
+    assert "on the encoding thread" in row.detail and "ms of CPU per file" in row.detail
+    assert OpenEXR.global_thread_count() == 0  # OpenEXR's pool idle: the bake's writer threads are its parallelism
 
 
 def test_an_unknown_codec_is_a_failed_row_not_an_exception():

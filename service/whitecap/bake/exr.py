@@ -1,7 +1,6 @@
 """EXR bytes of an Image through the official OpenEXR bindings, and the way back."""
 
 import io
-import os
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,10 +28,12 @@ DTYPES = {"half": np.float16, "float": np.float32}
 
 
 def encode(image: Image, precision: str, compression: str, clock: StageClock = NO_CLOCK) -> bytes:
-    """The file's bytes: the same image, precision and compression always give the same bytes (OpenEXR
-    compresses a file's chunks on its thread pool, which changes the speed, never the bytes)."""
-    if OpenEXR.global_thread_count() == 0:
-        OpenEXR.set_global_thread_count(len(os.sched_getaffinity(0)))
+    """The file's bytes: the same image, precision and compression always give the same bytes. Encoded
+    on the calling thread: a bake's parallelism is its writer threads, and OpenEXR's pool, a task per
+    chunk (one scanline for none, rle and zips), cost more CPU than it saved: 2.0 -> 4.2 ms per 512²
+    file uncompressed on 2 threads, 18 ms on one; rle 11 -> 17, zip 50 -> 52."""
+    if OpenEXR.global_thread_count() != 0:
+        OpenEXR.set_global_thread_count(0)
     dtype = DTYPES[precision]
     parts = []
     with clock("channels"):  # one plane per channel, out of the (N, N, 3) outputs

@@ -93,20 +93,18 @@ def measure_codecs(config: OceanConfig, device: str, quick: bool, size: int = 51
 
 def codec_bound(config: OceanConfig, device: str, compression: str, size: int = 512,
                 repeats: int = BOUND_REPEATS) -> Throughput:
-    """The bake's ceiling set by the codec alone: one baked frame's file encoded again and again on
-    OpenEXR's thread pool, no compute, no disk; cores / the median CPU of an encode."""
+    """The bake's ceiling set by the codec alone: one baked frame's file encoded again and again as the
+    bake encodes it (on the calling thread), no compute, no disk; cores / the median CPU of an encode."""
     what = codec_what(compression, size)
     try:
-        import OpenEXR
-
         codec = measure_codec(baked_image(config, device, size), compression, repeats)
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
     cores = len(os.sched_getaffinity(0))
     return Throughput(what, device, cores / (codec.encode_cpu_ms * 1e-3),
                       f"{ms(codec.encode_cpu_ms)} ms of CPU per file ({codec.bytes / 1e6:.2f} MB), so at most this "
-                      f"many frames/s on {cores} cores; {ms(codec.encode_wall_ms)} ms wall on OpenEXR's "
-                      f"{OpenEXR.global_thread_count()} threads", cpu_ms=codec.encode_cpu_ms)
+                      f"many frames/s on {cores} cores; {ms(codec.encode_wall_ms)} ms wall on the encoding thread, "
+                      f"as the bake's writer threads encode", cpu_ms=codec.encode_cpu_ms)
 
 
 def codec_table(codecs: list[Codec] | str, default: str) -> Table:
@@ -119,7 +117,7 @@ def codec_table(codecs: list[Codec] | str, default: str) -> Table:
     rows = tuple((c.name + (" (default)" if c.name == default else ""), f"{c.bytes / 1e6:.2f}",
                   f"{c.bytes / raw:.2f}" if raw else "-", ms(c.encode_cpu_ms), ms(c.decode_cpu_ms),
                   f"{cores / (c.encode_cpu_ms * 1e-3):.0f}", "yes" if c.lossless else "no") for c in codecs)
-    notes = ("encode/decode CPU: median over the repeats, every thread of the process (OpenEXR's pool included); "
+    notes = ("encode/decode CPU: median over the repeats, every thread of the process; "
              f"frames/s bound: {cores} cores / encode CPU, the most a bake with that codec can write here.",
              "lossless: every half value read back bit for bit; htj2k and zstd files need OpenEXR 3.4 or later to "
              "read (Blender 4.x and most tools bundle older ones).")
