@@ -47,6 +47,10 @@ def test_bad_tile_requests(shared_service):
         for query, field in TILE:
             assert_names(client.http.get(f"/v1/tiles/height?{query}"), field)
         assert_names(client.http.get("/v1/tiles/salinity"), "path.channel")
+        foam_elsewhere = client.http.get("/v1/tiles/foam?cascade=1")  # the whole surface's, cascade 0's alone
+        assert_names(foam_elsewhere, "query.cascade", range(422, 423))
+        assert "cascade=0" in foam_elsewhere.json()["error"]
+        assert client.http.get("/v1/tiles/foam?cascade=0").status_code == 200
         assert client.http.get("/v1/tiles/height?config=0123456789abcdef").status_code == 409
         big = client.http.get("/v1/tiles/height", params={"w": 32, "h": 32})
         assert big.status_code == 200

@@ -11,6 +11,7 @@ from service_process import SEA
 
 from whitecap.config import load_config
 from whitecap.ocean import Ocean
+from whitecap.schema import cascade_outputs
 from whitecap.settings import OUTPUTS
 
 SHARED = ("--size", "32", "--cascades", "2", "--patch", "400")
@@ -45,7 +46,7 @@ def decode_png16(data: bytes) -> np.ndarray:
 def test_tiles_are_the_bits_of_ocean_frame(shared_service, device, channel):
     t = 7.25
     with engine(device) as ocean, shared_service.client() as client:
-        for cascade in (0, 1):
+        for cascade in (c for c in (0, 1) if cascade_outputs((channel,), c)):  # foam: cascade 0's alone
             expected = ocean.frame(t, (channel,), cascades=(cascade,)).cascade(cascade)[channel]
             tile = client.tile(channel, t=t, cascade=cascade)
             assert tile.t == t and tile.frame == -1

@@ -1,6 +1,5 @@
 """The HTTP contract: /v1/health, /v1/info, /v1/sea, /v1/clock, /v1/stats, /v1/tiles/{channel}, /v1/query."""
 
-import asyncio
 from typing import Annotated, Any
 
 import numpy as np
@@ -10,7 +9,7 @@ from pydantic import BaseModel, ConfigDict, StrictBool
 
 from whitecap.errors import WhitecapError
 from whitecap.ocean import Frame
-from whitecap.schema import CHANNELS
+from whitecap.schema import CHANNELS, cascade_outputs
 from whitecap.sea import SeaState
 from whitecap.server import query, tiles
 from whitecap.server.errors import with_prefix
@@ -104,6 +103,9 @@ async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.Til
                request: Request) -> Response:
     region = tiles.resolve_region(params, service.sim.size, service.sim.cascade_count,
                                   service.limits.max_tile_samples)
+    if not cascade_outputs((channel,), params.cascade):
+        raise WhitecapError("query.cascade", f"{channel} is the whole surface's, held by cascade 0 alone: ask "
+                                             f"cascade=0, got {params.cascade}")
     if params.config is not None and params.config != service.config_id():
         raise WhitecapError("query.config", f"the service now runs config {service.config_id()} "
                                             f"(sea version {service.sim.sea_version}), not {params.config}", 409)
@@ -112,15 +114,16 @@ async def tile(service: ServiceDep, channel: Output, params: Annotated[tiles.Til
         etag = tiles.strong_etag(service.config_id(), channel, params.t, params, region)
         if tiles.etag_matches(request.headers.get("if-none-match"), etag):
             return Response(status_code=304, headers={"ETag": etag, "Cache-Control": IMMUTABLE})
-    frame = await service.frame(params.t, {params.cascade: frozenset({channel})})
-    if etag is not None:  # the sea may have changed while this waited
-        etag = tiles.strong_etag(service.config_id(frame.sea_version), channel, params.t, params, region)
-    headers = _tile_headers(service, frame, channel, params, region)
     preview = (0.0, 1.0)
     if params.format == "png":
         preview = tiles.preview_range(channel, service.sim.ocean().report().hs_grid)
+    frame, body = await service.with_frame(params.t, {params.cascade: frozenset({channel})},
+                                           lambda frame: (frame, _render(frame, channel, params, region, preview)))
+    if etag is not None:  # the sea may have changed while this waited
+        etag = tiles.strong_etag(service.config_id(frame.sea_version), channel, params.t, params, region)
+    headers = _tile_headers(service, frame, channel, params, region)
+    if params.format == "png":
         headers["X-Whitecap-Range"] = f"{preview[0]!r},{preview[1]!r}"
-    body = await asyncio.to_thread(_render, frame, channel, params, region, preview)
     headers.update({"ETag": etag, "Cache-Control": IMMUTABLE} if etag else {"Cache-Control": "no-store"})
     return Response(body, media_type=tiles.MEDIA[params.format], headers=headers)
 

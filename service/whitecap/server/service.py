@@ -92,20 +92,14 @@ class Service:
             self._pending -= 1
 
     async def with_frame(self, t: float | None, demand: Demand, use: Callable[[Frame], T]) -> T:
-        """use(frame) off the event loop: at an explicit t on the archive lane, in the same call that
-        finds the frame (one thread hop, not two); now on a worker thread once the live loop has it."""
+        """use(frame) off the event loop for the frame at an explicit t (deterministic, the archive
+        ocean's) or now (the live loop's): at a t on the archive lane, in the same call that finds the
+        frame (one thread hop, not two); now on a worker thread once the live loop has it."""
         async with self._admitted():
             if t is None:
                 frame = await self.live().frame_now(demand)
                 return await asyncio.to_thread(use, frame)
             return await self.sim.call_archive(lambda: use(self.sim.compute_at(t, demand)))
-
-    async def frame(self, t: float | None, demand: Demand) -> Frame:
-        """The frame at an explicit t (deterministic, archive ocean) or now (the live loop's)."""
-        async with self._admitted():
-            if t is None:
-                return await self.live().frame_now(demand)
-            return await self.sim.call_archive(self.sim.compute_at, t, demand)
 
     async def replace_sea(self, sea: SeaState, version: int | None = None,
                           built: tuple[Ocean, Ocean] | None = None) -> None:
