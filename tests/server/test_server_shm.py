@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 from whitecap_client import ShmReader
 
+from whitecap.server.ring import RingGeometry
+
 HERE = Path(__file__).resolve().parent
 C_DIR = HERE.parents[1] / "clients" / "c"
 PROGRAMS = HERE / "shm_programs.py"
@@ -94,3 +96,9 @@ def test_no_torn_frame_in_1e5_reads_with_a_fast_writer(ring_name, c_reader):
     assert c_stats["torn"] == "0" and c_stats["busy"] == "0" and all(s["torn"] == 0 for s in py_stats)
     assert int(c_stats["distinct"]) > 50 and all(s["distinct"] > 50 for s in py_stats), (c_stats, py_stats)
     assert written > 1000 and not Path("/dev/shm", ring_name).exists()
+
+
+def test_the_ring_holds_foam_in_cascade_0_alone_and_every_other_channel_in_each_cascade():
+    geometry = RingGeometry(16, (400.0, 100.0, 25.0), ("height", "normal", "foam"), 2)
+    assert [(int(e["cascade"]), e["name"].decode()) for e in geometry.entries()] == [
+        (0, "height"), (0, "normal"), (0, "foam"), (1, "height"), (1, "normal"), (2, "height"), (2, "normal")]

@@ -54,11 +54,10 @@ class Subscriber:
 
 class LiveLoop:
     def __init__(self, sim: Simulation, clock: SimClock, max_rate: float, ring: ShmRing | None = None,
-                 ring_channels: tuple[str, ...] = (), ring_rate: float = 30.0,
-                 sea_notice: Callable[[], dict] | None = None) -> None:
+                 ring_rate: float = 30.0, sea_notice: Callable[[], dict] | None = None) -> None:
         self.sim, self.clock, self.max_rate = sim, clock, max_rate
         self.sea_notice, self._announced = sea_notice, sim.sea_version
-        self.ring, self.ring_channels, self.ring_rate = ring, ring_channels, ring_rate
+        self.ring, self.ring_rate = ring, ring_rate
         self.subscribers: dict[int, Subscriber] = {}
         self.latest: Frame | None = None
         self._latest_clock = -1
@@ -126,7 +125,9 @@ class LiveLoop:
     # the loop
 
     def demand(self) -> dict[int, frozenset[str]]:
-        ring = {c: frozenset(self.ring_channels) for c in range(self.sim.cascade_count)} if self.ring else {}
+        ring: dict[int, frozenset[str]] = {}
+        for cascade, name in self.ring.geometry.keys() if self.ring else ():
+            ring[cascade] = ring.get(cascade, frozenset()) | {name}
         return merge([ring, *(s.view.demand for s in self.subscribers.values()), *(w.demand for w in self._waiting)])
 
     @property
@@ -223,8 +224,7 @@ class LiveLoop:
     def _compute(self, t: float, demand: Demand, index: int, views: set[View]) -> tuple[Frame, dict]:
         frame = self.sim.compute_live(t, demand, index)
         if self.ring is not None:
-            arrays = {(c, name): frame.fields[c][name] for c in range(self.sim.cascade_count)
-                      for name in self.ring_channels}
+            arrays = {(c, name): frame.fields[c][name] for c, name in self.ring.geometry.keys()}
             self.ring.publish(index, t, frame.sea_version, arrays)
         return frame, _encode_views(frame, views)
 

@@ -56,8 +56,12 @@ class RingGeometry:
     channels: tuple[str, ...]
     slots: int
 
+    def keys(self) -> list[tuple[int, str]]:
+        """(cascade, channel) of every array a slot holds: foam, the whole surface's, in cascade 0's alone."""
+        return [(c, name) for c in range(len(self.patches)) for name in schema.cascade_outputs(self.channels, c)]
+
     def entries(self) -> np.ndarray:
-        keys = [(c, name) for c in range(len(self.patches)) for name in self.channels]
+        keys = self.keys()
         table = np.zeros(len(keys), ENTRY)
         at = SLOT.itemsize
         for row, (cascade, name) in zip(table, keys):

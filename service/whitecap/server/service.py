@@ -44,7 +44,7 @@ class Service:
             geometry = RingGeometry(self.sim.size, self.sim.ocean().patches, self.options.shm_channels,
                                     self.options.shm_slots)
             self.ring = ShmRing(name, geometry)
-        self.loop = LiveLoop(self.sim, self.clock, self.limits.max_rate, self.ring, self.options.shm_channels,
+        self.loop = LiveLoop(self.sim, self.clock, self.limits.max_rate, self.ring,
                              min(self.options.fps, self.limits.max_rate),
                              sea_notice=lambda: {"type": "sea", **self.sea_state()})
         self.loop.start()
