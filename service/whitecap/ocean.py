@@ -44,6 +44,11 @@ class Frame:
         """The outputs computed of any cascade."""
         return frozenset().union(*self.fields.values())
 
+    @property
+    def half(self) -> bool:
+        """Its arrays are half floats (the engine's rounding of its float32 samples)."""
+        return any(a.dtype == np.float16 for outputs in self.fields.values() for a in outputs.values())
+
     def __getattr__(self, name: str) -> np.ndarray:
         if name not in OUTPUTS:
             raise AttributeError(name)

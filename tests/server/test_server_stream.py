@@ -100,3 +100,27 @@ def test_the_event_loop_answers_while_the_worker_computes(start_service, device)
             pending.append(client.stats()["pending"])
         assert tiles.result() == [200] * 8
     assert max(pending) >= 1, pending
+
+
+def test_half_float_subscribers_alone_get_the_engines_half_floats_with_the_bits_the_host_would_round(
+        start_service, device):
+    """Where every consumer takes f16 at lod 0 the engine rounds to half itself; a float32 subscriber
+    beside them brings back the float32 frame, rounded on the host: the same bits either way."""
+    service = start_service(device, "--size", "32", "--cascades", "2")
+    channels = ["height", "displacement", "normal", "jacobian", "foam"]
+    with service.client() as client:
+        client.set_clock(t=321.0, paused=True)
+        with Stream(service.ws_url, channels, dtype="f16", rate=20) as alone:
+            engine_half = next(alone.frames(1))
+        counts = client.stats()["compute"]
+        assert counts["live_half_frames"] >= 1
+        client.set_clock(t=321.0, paused=True)  # a new clock version: the next frame is computed again
+        with Stream(service.ws_url, ["height"], rate=20) as full:
+            next(full.frames(1))  # a float32 consumer is there before the half-float one
+            with Stream(service.ws_url, channels, dtype="f16", rate=20) as half:
+                host_half = next(half.frames(1))
+        after = client.stats()["compute"]
+        assert after["live_frames"] > counts["live_frames"] and after["live_half_frames"] == counts["live_half_frames"]
+    assert engine_half.t == host_half.t == 321.0 and set(engine_half.arrays) == set(host_half.arrays)
+    for key, array in engine_half.arrays.items():
+        assert array.dtype == np.float16 and np.array_equal(array.view(np.uint16), host_half.arrays[key].view(np.uint16)), key

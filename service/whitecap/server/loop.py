@@ -111,7 +111,7 @@ class LiveLoop:
     async def frame_now(self, demand: Demand) -> Frame:
         """The live frame for the clock's present that holds demand: the latest one when it is still
         current, else the next tick's (which then computes demand too)."""
-        if self._current(demand):
+        if self._current(demand, half_serves=False):
             return self.latest  # type: ignore[return-value]
         future: asyncio.Future = asyncio.get_running_loop().create_future()
         self._waiting.append(_Waiting(demand, future, self.clock.version, self.sim.sea_version))
@@ -135,9 +135,18 @@ class LiveLoop:
         rates = [s.rate for s in self.subscribers.values()] + ([self.ring_rate] if self.ring else [])
         return min(max(rates), self.max_rate) if rates else self.max_rate
 
-    def _current(self, demand: Demand) -> bool:
+    def _half_serves(self) -> bool:
+        """Every consumer takes full-resolution half floats: subscribers alone, no ring, no request for
+        the present. The engine then rounds to half itself, as numpy would, instead of the host
+        converting float32 (a fifth of the service's CPU with 8 subscribers at 512²)."""
+        return (self.ring is None and not self._waiting and bool(self.subscribers)
+                and all(s.view.takes_half for s in self.subscribers.values()))
+
+    def _current(self, demand: Demand, half_serves: bool) -> bool:
         latest = self.latest
         if latest is None or latest.sea_version != self.sim.sea_version or self._latest_clock != self.clock.version:
+            return False
+        if latest.half and not half_serves:
             return False
         if not covers(latest.demand, demand):
             return False
@@ -192,7 +201,8 @@ class LiveLoop:
         demand = self.demand()
         if not demand:
             return False
-        if self._current(demand) and self.clock.paused:
+        half = self._half_serves()
+        if self._current(demand, half) and self.clock.paused:
             return await self._resend_latest()
         if time.monotonic() < self._next_tick():
             await self._sleep_until(self._next_tick())
@@ -202,7 +212,7 @@ class LiveLoop:
         due = [s for s in self.subscribers.values() if s.due(now, tick)]
         clock_version, (index, t) = self.clock.version, self.clock.tick(self._next_index)
         self._next_index += 1
-        frame, messages = await self.sim.call(self._compute, t, demand, index, {s.view for s in due})
+        frame, messages = await self.sim.call(self._compute, t, demand, index, {s.view for s in due}, half)
         self.latest, self._latest_clock, self._latest_wall = frame, clock_version, time.monotonic()
         self._ticks.append(self._latest_wall)
         self._progress = self._latest_wall
@@ -221,8 +231,8 @@ class LiveLoop:
         self._deliver(stale, frame, messages, time.monotonic())
         return True
 
-    def _compute(self, t: float, demand: Demand, index: int, views: set[View]) -> tuple[Frame, dict]:
-        frame = self.sim.compute_live(t, demand, index)
+    def _compute(self, t: float, demand: Demand, index: int, views: set[View], half: bool) -> tuple[Frame, dict]:
+        frame = self.sim.compute_live(t, demand, index, half)
         if self.ring is not None:
             arrays = {(c, name): frame.fields[c][name] for c, name in self.ring.geometry.keys()}
             self.ring.publish(index, t, frame.sea_version, arrays)
@@ -241,12 +251,13 @@ class LiveLoop:
 
     def _resolve_waiting(self, frame: Frame) -> None:
         """Answers the requests this frame holds, and that came before it began: a tick that started
-        before a clock or sea change does not answer a request made after it."""
+        before a clock or sea change does not answer a request made after it, nor a half-float frame
+        a request (which reads float32)."""
         still = []
         for waiting in self._waiting:
             if waiting.future.done():
                 continue
-            if (covers(frame.demand, waiting.demand) and self._latest_clock >= waiting.clock_version
+            if (not frame.half and covers(frame.demand, waiting.demand) and self._latest_clock >= waiting.clock_version
                     and frame.sea_version >= waiting.sea_version):
                 waiting.future.set_result(frame)
             else:

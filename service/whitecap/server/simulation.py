@@ -68,7 +68,7 @@ class Simulation:
         self._archive: Lane | None = None
         self._changing = asyncio.Lock()  # one sea change at a time, each its own version
         self._cache: OrderedDict[tuple, dict[str, np.ndarray]] = OrderedDict()
-        self.stats = {"live_frames": 0, "archive_frames": 0, "archive_hits": 0}
+        self.stats = {"live_frames": 0, "live_half_frames": 0, "archive_frames": 0, "archive_hits": 0}
         self.computed: dict[str, int] = {}  # "cascade:output" -> live frames that computed it
 
     @property
@@ -182,12 +182,14 @@ class Simulation:
         self._lanes()[0].swap(ocean, version)
         self.sea_version = version
 
-    def compute_live(self, t: float, demand: Demand, index: int) -> Frame:
+    def compute_live(self, t: float, demand: Demand, index: int, half: bool = False) -> Frame:
+        """The live frame: float32, or half floats made by the engine where every consumer takes those."""
         lane = self._lanes()[0]
         ocean = lane.ocean
         assert ocean is not None
-        frame = ocean.compute(t, demand, index=index, dtype=np.float32)
+        frame = ocean.compute(t, demand, index=index, dtype=np.float16 if half else np.float32)
         self.stats["live_frames"] += 1
+        self.stats["live_half_frames"] += half
         for c, outs in demand.items():
             for name in outs:
                 key = f"{c}:{name}"

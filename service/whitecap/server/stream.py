@@ -64,6 +64,11 @@ class View:
         return tuple((c, name) for c in self.cascades for name in cascade_outputs(self.channels, c))
 
     @property
+    def takes_half(self) -> bool:
+        """Its samples are a half-float frame's own: f16 at full resolution (a lod averages float32 first)."""
+        return self.dtype == "f16" and self.lod == 0
+
+    @property
     def demand(self) -> dict[int, frozenset[str]]:
         """Every cascade the same outputs, so that they share one launch sequence (the engine's foam of the
         others is zeros it writes, cheaper than a second sequence)."""
