@@ -10,7 +10,7 @@ from whitecap_client import Stream
 
 from whitecap.limits import T_MAX
 from whitecap.server.clock import SimClock
-from whitecap.server.wallclock import ClockOptions, WallClock, make_clock, parse_epoch
+from whitecap.server.wallclock import TICK_MARGIN_S, ClockOptions, WallClock, make_clock, parse_epoch
 
 FPS = 30.0
 
@@ -32,6 +32,30 @@ def test_t_runs_from_the_epoch_and_frames_sit_on_the_fps_grid():
     assert index == int((205.0 + 0.02) * FPS) and t == index / FPS and t <= clock.now()
     assert clock.describe() == {"mode": "wall", "epoch": 1_000_000.0, "epoch_utc": "1970-01-12T13:46:40Z",
                                 "t0": 5.0, "fps": FPS}
+
+
+def test_a_running_wall_clock_ticks_at_its_frame_grid_so_that_a_frame_is_the_present():
+    def grid_offset(clock: WallClock, earliest: float) -> tuple[float, float]:
+        """(when tick_at schedules from earliest, the frames past the grid the clock's t is then)."""
+        now = time.monotonic()
+        at = clock.tick_at(earliest)
+        frames = (clock.now() + clock.rate * (at - now)) * FPS
+        return at, frames - round(frames)
+
+    utc = FakeUtc(1_000_100.02)  # t = 5 + 2 * 100.02 = 205.04: frame 6151.2 of the 30 fps grid
+    clock = WallClock(epoch=1_000_000.0, t0=5.0, rate=2.0, fps=FPS, wall=utc)
+    margin = TICK_MARGIN_S * clock.rate * FPS  # in frames
+    now = time.monotonic()
+    assert clock.tick_at(now) == now  # 0.2 of a frame after frame 6151: it takes that one (within the slack)
+    utc.now = 1_000_100.01  # frame 6150.6: the next is 6151, 0.4 of a frame (1/150 s of UTC) away
+    at, past = grid_offset(clock, now)
+    assert at > now and 0.0 <= past <= margin + 1e-3  # a thousandth of a frame: the microseconds between the calls
+    later = time.monotonic() + 0.1  # a tick due later goes to the grid's moment after it
+    at, past = grid_offset(clock, later)
+    assert at >= later and 0.0 <= past <= margin + 1e-3
+    clock.update(paused=True)
+    assert clock.tick_at(later) == later  # a paused clock has no grid to wait for
+    assert SimClock().tick_at(later) == later  # nor has the local one
 
 
 def test_a_change_re_anchors_the_wall_clock_and_pausing_keeps_the_exact_t():

@@ -39,6 +39,10 @@ class SimClock:
         """The frame index and t of the live loop's next frame: its own count, the time now."""
         return counter, self.now()
 
+    def tick_at(self, earliest: float) -> float:
+        """When (time.monotonic) the live loop's next tick at or after `earliest` should start: then."""
+        return earliest
+
     def epoch(self) -> float:
         """UNIX seconds (UTC) at which t was the anchor's t."""
         return self._anchor_utc

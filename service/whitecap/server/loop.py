@@ -189,13 +189,14 @@ class LiveLoop:
             await asyncio.wait_for(self._wake.wait(), max(0.0, deadline - time.monotonic()))
 
     def _next_tick(self) -> float:
-        """Now for a waiting request or a new subscriber, else one tick period after the last; never
-        sooner than the highest rate allows."""
+        """Now for a waiting request or a new subscriber, else one tick period after the last (on a
+        wall clock, at the frame grid's next moment from then); never sooner than the highest rate
+        allows."""
         soonest = self._last_start + 1.0 / self.max_rate
         urgent = self._waiting or any(s.last_index < 0 for s in self.subscribers.values())
         if urgent or not (self.subscribers or self.ring):
             return soonest
-        return max(soonest, self._last_start + 1.0 / self.tick_rate)
+        return self.clock.tick_at(max(soonest, self._last_start + 1.0 / self.tick_rate))
 
     async def _step(self) -> bool:
         demand = self.demand()
@@ -204,10 +205,14 @@ class LiveLoop:
         half = self._half_serves()
         if self._current(demand, half) and self.clock.paused:
             return await self._resend_latest()
-        if time.monotonic() < self._next_tick():
-            await self._sleep_until(self._next_tick())
+        due_at = self._next_tick()
+        if time.monotonic() < due_at:
+            await self._sleep_until(due_at)
             return True  # look again: the wake may have changed what is due
-        self._last_start = now = time.monotonic()
+        now = time.monotonic()
+        # A tick keeps its schedule's moment, so that a late wake (the event loop busy writing frames)
+        # does not push every later tick back; one a whole period late starts the schedule again.
+        self._last_start = due_at if now - due_at < 1.0 / self.tick_rate else now
         tick = 1.0 / self.tick_rate
         due = [s for s in self.subscribers.values() if s.due(now, tick)]
         clock_version, (index, t) = self.clock.version, self.clock.tick(self._next_index)

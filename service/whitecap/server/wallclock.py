@@ -44,6 +44,10 @@ def parse_epoch(text: str) -> float:
     return moment.timestamp()
 
 
+GRID_SLACK = 0.25  # of a frame: a tick due that little after a grid moment takes it, rather than the next
+TICK_MARGIN_S = 0.001  # a tick starts this long after its grid moment, so that a timer firing early still sees it
+
+
 class WallClock(SimClock):
     """A SimClock on UTC (time.time) anchored at (t0, epoch); PUT /v1/clock re-anchors it as it does
     the local clock, and the new anchor is what GET /v1/clock then reports."""
@@ -71,6 +75,15 @@ class WallClock(SimClock):
 
     def now(self) -> float:
         return max(super().now(), -T_MAX)
+
+    def tick_at(self, earliest: float) -> float:
+        """A running clock's next grid moment at or after `earliest`: a tick there computes a frame whose
+        t is the present (not up to a frame older), and services on synchronised hosts tick together."""
+        if self.paused or self.rate <= 0.0 or not math.isfinite(earliest):
+            return earliest
+        now, t = time.monotonic(), self.now()
+        grid = math.ceil((t + self.rate * (earliest - now)) * self.fps - GRID_SLACK) / self.fps
+        return max(earliest, now + (grid - t) / self.rate + TICK_MARGIN_S)
 
     def tick(self, counter: int) -> tuple[int, float]:
         """A running clock's frames sit on the fps grid, so that every service computes the same t for
