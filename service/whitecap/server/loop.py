@@ -125,9 +125,8 @@ class LiveLoop:
     # the loop
 
     def demand(self) -> dict[int, frozenset[str]]:
-        ring: dict[int, frozenset[str]] = {}
-        for cascade, name in self.ring.geometry.keys() if self.ring else ():
-            ring[cascade] = ring.get(cascade, frozenset()) | {name}
+        # every cascade the ring's channels, as View.demand asks: one launch sequence for all cascades
+        ring = {c: frozenset(self.ring.geometry.channels) for c in range(self.sim.cascade_count)} if self.ring else {}
         return merge([ring, *(s.view.demand for s in self.subscribers.values()), *(w.demand for w in self._waiting)])
 
     @property
