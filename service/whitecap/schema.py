@@ -3,6 +3,7 @@ and its code on the wire. The kernels get the bits as -D defines (kernel_defines
 service their layouts, /v1/info and the stream publish them to clients."""
 
 import struct
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 
@@ -11,7 +12,7 @@ class OutputSpec:
     name: str
     components: int  # floats per sample: (N, N) or (N, N, components)
     meaning: str
-    first_cascade_only: bool = False  # the whole surface's, in cascade 0's tile alone (the others' are zeros)
+    first_cascade_only: bool = False  # the whole surface's, in cascade 0's tile alone (the engine's others are zeros)
 
     @property
     def bit(self) -> int:
@@ -36,7 +37,7 @@ SPECS = (
     OutputSpec("displacement", 3, "(chop Dx, chop Dy, h), m"),
     OutputSpec("normal", 3, "unit normal of the displaced surface, z up"),
     OutputSpec("jacobian", 1, "Jacobian of the horizontal displacement (this cascade's)"),
-    OutputSpec("foam", 1, "whitecap coverage in [0, 1] of the whole surface (cascade 0's tile; others 0)", True),
+    OutputSpec("foam", 1, "whitecap coverage in [0, 1] of the whole surface (cascade 0's tile alone)", True),
 )
 OUTPUTS = tuple(spec.name for spec in SPECS)
 CHANNELS = {spec.name: spec.components for spec in SPECS}
@@ -48,6 +49,11 @@ FIRST_CASCADE_ONLY = frozenset(spec.name for spec in SPECS if spec.first_cascade
 def cascade_outputs(outputs: tuple[str, ...], cascade: int) -> tuple[str, ...]:
     """Those of the outputs that cascade holds: all in cascade 0, none of the first cascade's alone elsewhere."""
     return outputs if cascade == 0 else tuple(name for name in outputs if name not in FIRST_CASCADE_ONLY)
+
+
+def cascade_entries(outputs: tuple[str, ...], cascades: Iterable[int]) -> tuple[tuple[int, str], ...]:
+    """(cascade, output) of every array the cascades hold of the outputs, cascade by cascade."""
+    return tuple((c, name) for c in cascades for name in cascade_outputs(outputs, c))
 
 
 def kernel_defines() -> dict[str, int]:

@@ -56,9 +56,9 @@ class RingGeometry:
     channels: tuple[str, ...]
     slots: int
 
-    def keys(self) -> list[tuple[int, str]]:
+    def keys(self) -> tuple[tuple[int, str], ...]:
         """(cascade, channel) of every array a slot holds: foam, the whole surface's, in cascade 0's alone."""
-        return [(c, name) for c in range(len(self.patches)) for name in schema.cascade_outputs(self.channels, c)]
+        return schema.cascade_entries(self.channels, range(len(self.patches)))
 
     def entries(self) -> np.ndarray:
         keys = self.keys()

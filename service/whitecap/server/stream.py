@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from whitecap.ocean import Frame
 from whitecap.schema import (CHANNELS, STREAM_ALIGN, STREAM_DTYPES, STREAM_ENTRY, STREAM_HEADER, STREAM_MAGIC,
-                             cascade_outputs, struct_format)
+                             cascade_entries, struct_format)
 from whitecap.server.tiles import NUMPY, Region, cut
 from whitecap.settings import OUTPUTS, Output
 
@@ -61,7 +61,7 @@ class View:
     @property
     def entries(self) -> tuple[tuple[int, str], ...]:
         """(cascade, channel) of each array a message holds: the foam of the whole surface in cascade 0's alone."""
-        return tuple((c, name) for c in self.cascades for name in cascade_outputs(self.channels, c))
+        return cascade_entries(self.channels, self.cascades)
 
     @property
     def takes_half(self) -> bool:
