@@ -19,16 +19,25 @@ from whitecap.bake.layout import frame_images
 from whitecap.bake.manifest import FrameRecord
 from whitecap.bake.options import BakeJob, BakeOptions, frame_number
 from whitecap.bake.stages import NO_CLOCK, StageClock
+from whitecap.cores import usable_cores
 from whitecap.ocean import Frame, Ocean
+from whitecap.schema import CHANNELS, cascade_entries
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 _KEPT_ENGINES = 2  # per worker process: a long-lived cluster serves one bake after another
-_WRITERS = 3  # threads encoding, hashing, writing and fsyncing files while the next frame is computed
-_FRAMES_IN_FLIGHT = _WRITERS + 1
+IN_FLIGHT_BYTES = 1 << 30  # frames queued or being written hold about this much at most (arrays and file bytes)
 SYNC_EVERY_S = 0.2  # files renamed into place get their folders fsynced, and are reported, this often
 
 Written = tuple[int, float, tuple[PartialFile, ...]]  # index, t, the frame's files not yet in place
+
+
+def writer_threads(frame_bytes: int, cores: int) -> int:
+    """Threads encoding, hashing, writing and fsyncing files while the next frame is computed: one per
+    usable core, so that every core can encode (the codec bound assumes as much), and one more to encode
+    while another waits on its fsync; fewer where frames that size would hold more than IN_FLIGHT_BYTES,
+    never below two."""
+    return max(2, min(cores + 1, IN_FLIGHT_BYTES // (2 * frame_bytes) - 1))
 
 
 class _Renamed:
@@ -68,6 +77,12 @@ class FrameBaker:
         self.folder = Path(job.out_dir)
         self.device = self.ocean.backend.identity()
         self.clock = clock
+        self.writers = writer_threads(self._frame_bytes(settings.size, len(settings.patches)), usable_cores())
+
+    def _frame_bytes(self, size: int, cascades: int) -> int:
+        """About what one frame's arrays hold (its files, uncompressed, hold as much)."""
+        samples = sum(CHANNELS[name] for _, name in cascade_entries(self.options.file_outputs, range(cascades)))
+        return size * size * samples * (2 if self.options.precision == "half" else 4)
 
     def bake(self, index: int) -> FrameRecord:
         return next(self.bake_many([index]))
@@ -86,11 +101,11 @@ class FrameBaker:
         failure leaves exactly the frames before it, and every frame reported survives a crash."""
         pending: deque[Future[Written]] = deque()
         renamed = _Renamed(self.clock)
-        with ThreadPoolExecutor(_WRITERS, thread_name_prefix="whitecap-bake-write") as writer:
+        with ThreadPoolExecutor(self.writers, thread_name_prefix="whitecap-bake-write") as writer:
             try:
                 for index in indices:
                     pending.append(writer.submit(self._write, self.compute(index), index))
-                    while len(pending) >= _FRAMES_IN_FLIGHT or (pending and pending[0].done()):
+                    while len(pending) > self.writers or (pending and pending[0].done()):
                         renamed.add(pending.popleft().result())
                         if renamed.due():
                             yield from renamed.durable()

@@ -19,6 +19,7 @@ from whitecap.bench.targets import Target
 from whitecap.bench.throughput import Throughput
 from whitecap.bench.timing import cpu_per_frame_ms, files_rate
 from whitecap.config import OceanConfig
+from whitecap.cores import usable_cores
 
 BAKE_SIZE = 512
 BOUND_COMPRESSION = "zip"  # the codec whose bound the bake is held to: the costliest per byte of the lossless ones
@@ -62,7 +63,7 @@ def cli_bake(config: OceanConfig, device: str, compression: str, frames: int, si
     if run.fps is None:
         return Throughput(what, device, None, f"too few frames seen: {run.detail}", bytes_per_frame=run.bytes_per_frame)
     cpu = "" if run.cpu_ms is None else (f", {ms(run.cpu_ms)} ms of CPU per frame ({run.cpu_ms * run.fps / 1e3:.2f} "
-                                         f"of {len(os.sched_getaffinity(0))} cores busy)")
+                                         f"of {usable_cores()} cores busy)")
     return Throughput(what, device, run.fps,
                       f"`whitecap bake` in a child process, {WATCHED * frames} frames, watched after its first "
                       f"{frames}: {1e3 / run.fps:.1f} ms/frame{cpu}, {run.bytes_per_frame / 1e6:.2f} MB per frame; "
@@ -183,6 +184,27 @@ def bake_targets(rows: tuple[Throughput, ...], device: str) -> list[Target]:
         _share(f"bake vs Blender {TARGET_SIZE}², frames/s", default, blender, BLENDER_FPS_RATIO),
         _cpu_share(f"bake vs Blender {TARGET_SIZE}², CPU/frame", default, blender, BLENDER_CPU_RATIO),
     ]
+
+
+def ceiling_note(rows: tuple[Throughput, ...], device: str) -> str:
+    """The most each bound target can read on this host, from the same rows: a bake's frames/s is at most
+    cores / its CPU per frame, so against the codec bound (cores / an encode's CPU) it reads at most the
+    encode's share of that CPU, and against the disk at most cores / CPU per frame / the disk's rate."""
+    from whitecap.bench.codecs import codec_what
+
+    own = [r for r in rows if r.device == device]
+    zipped, codec = _find(own, bake_what(BOUND_COMPRESSION)), _find(own, codec_what(BOUND_COMPRESSION))
+    plain, disk = _find(own, bake_what("none")), _find(own, "disk write + fsync only")
+    cores, parts = usable_cores(), []
+    if zipped and codec and zipped.cpu_ms and codec.cpu_ms:
+        parts.append(f"{BOUND_COMPRESSION} vs its codec at most {codec.cpu_ms / zipped.cpu_ms:.2f}× (the encode is "
+                     f"{ms(codec.cpu_ms)} of the {ms(zipped.cpu_ms)} ms of CPU a frame costs; the engine and the file "
+                     f"path share the same {cores} cores)")
+    if plain and disk and plain.cpu_ms:
+        most = cores / (plain.cpu_ms * 1e-3)
+        parts.append(f"none vs the disk at most {most / disk.fps:.2f}× ({cores} cores / {ms(plain.cpu_ms)} ms of CPU "
+                     f"per frame = {most:.0f} frames/s, the disk {disk.fps:.0f})")
+    return f"Ceilings on this host: {'; '.join(parts)}." if parts else ""
 
 
 def blender_note(rows: tuple[Throughput, ...]) -> str:

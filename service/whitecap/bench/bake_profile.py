@@ -25,6 +25,8 @@ class BakeProfile:
     wall_ms: float  # per frame, the whole pipeline
     cpu_ms: float  # per frame, every thread of the process
     host_half_ms: float  # what float16 rounding on the host would cost; the kernel makes half instead
+    compute_cpu_ms: float = float("nan")  # per frame, the engine alone (no writer busy), every thread
+    writers: int = 0
     note: str = ""
 
 
@@ -52,12 +54,23 @@ def profile_bake(config: OceanConfig, device: str, compression: str, quick: bool
                     for r in baker.bake_many(range(FIRST, FIRST + frames)):
                         record(r)
                 wall, cpu = time.perf_counter() - start, time.process_time() - start_cpu
+                stages = dict(clock.seconds)
+                compute_cpu = _compute_cpu_ms(baker, FIRST + frames, frames)
             finally:
                 baker.close()
     except Exception as error:
-        return BakeProfile(compression, 0, {}, float("nan"), float("nan"), float("nan"), one_line(error))
-    per_frame = {stage: 1e3 * s / frames for stage, s in clock.seconds.items()}
-    return BakeProfile(compression, frames, per_frame, 1e3 * wall / frames, 1e3 * cpu / frames, host_half)
+        return BakeProfile(compression, 0, {}, float("nan"), float("nan"), float("nan"), note=one_line(error))
+    per_frame = {stage: 1e3 * s / frames for stage, s in stages.items()}
+    return BakeProfile(compression, frames, per_frame, 1e3 * wall / frames, 1e3 * cpu / frames, host_half,
+                       compute_cpu, baker.writers)
+
+
+def _compute_cpu_ms(baker, first: int, frames: int) -> float:
+    """The engine's CPU per frame, every thread (PoCL's included), with the writer threads idle."""
+    start = time.process_time()
+    for index in range(first, first + frames):
+        baker.compute(index)
+    return 1e3 * (time.process_time() - start) / frames
 
 
 def _host_half_ms(baker, index: int) -> float:
@@ -76,11 +89,13 @@ def bake_profile_table(profiles: list[BakeProfile]) -> Table:
     body = [(stage, *(ms(p.stages_ms.get(stage, 0.0)) if not p.note else "-" for p in profiles)) for stage in STAGES]
     body += [("sum of the stages", *(ms(sum(p.stages_ms.values())) for p in profiles)),
              ("wall per frame (the stages overlap)", *(ms(p.wall_ms) for p in profiles)),
-             ("CPU per frame, every thread", *(ms(p.cpu_ms) for p in profiles))]
+             ("CPU per frame, every thread", *(ms(p.cpu_ms) for p in profiles)),
+             ("of it the engine's (computed alone)", *(ms(p.compute_cpu_ms) for p in profiles))]
     notes = (f"The bake's own pipeline in this process ({', '.join(str(p.frames) for p in profiles)} frames after "
              f"{WARMUP} of warm-up), timed by its stage clock: seconds in each stage per frame, summed over the "
-             "threads that ran it (compute on the calling thread, the rest on the writer threads), so the stages "
-             "add up to more than the wall time.",
+             "threads that ran it (compute on the calling thread, the rest on "
+             f"{profiles[0].writers if profiles else '-'} writer threads: one per usable core and one more), so the "
+             "stages add up to more than the wall time.",
              "compute: Ocean.frame with half from the kernel (rounding on the host would add "
              f"{ms(profiles[0].host_half_ms) if profiles else '-'} ms); channels: one plane per channel; folder "
              "fsync: once per 0.2 s for every file renamed since; manifest: saves every 0.5 s, as a bake does.",

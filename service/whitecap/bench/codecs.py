@@ -3,7 +3,6 @@ its size, the CPU an encode costs (which bounds a bake to cores / that time howe
 the CPU a decode costs, and whether the half bits come back unchanged (measured, not taken on trust)."""
 
 import io
-import os
 import tempfile
 import time
 from dataclasses import dataclass
@@ -14,6 +13,7 @@ from whitecap.bench.run import one_line
 from whitecap.bench.table import Table, ms
 from whitecap.bench.throughput import Throughput
 from whitecap.config import OceanConfig
+from whitecap.cores import usable_cores
 
 REPEATS = {True: 2, False: 5}  # by quick
 BOUND_REPEATS = 15
@@ -100,7 +100,7 @@ def codec_bound(config: OceanConfig, device: str, compression: str, size: int = 
         codec = measure_codec(baked_image(config, device, size), compression, repeats)
     except Exception as error:
         return Throughput(what, device, None, f"failed: {one_line(error)}")
-    cores = len(os.sched_getaffinity(0))
+    cores = usable_cores()
     return Throughput(what, device, cores / (codec.encode_cpu_ms * 1e-3),
                       f"{ms(codec.encode_cpu_ms)} ms of CPU per file ({codec.bytes / 1e6:.2f} MB), so at most this "
                       f"many frames/s on {cores} cores; {ms(codec.encode_wall_ms)} ms wall on the encoding thread, "
@@ -113,7 +113,7 @@ def codec_table(codecs: list[Codec] | str, default: str) -> Table:
     if isinstance(codecs, str):
         return Table(title, headers, (), (codecs,))
     raw = next((c.bytes for c in codecs if c.name == "none"), None)
-    cores = len(os.sched_getaffinity(0))
+    cores = usable_cores()
     rows = tuple((c.name + (" (default)" if c.name == default else ""), f"{c.bytes / 1e6:.2f}",
                   f"{c.bytes / raw:.2f}" if raw else "-", ms(c.encode_cpu_ms), ms(c.decode_cpu_ms),
                   f"{cores / (c.encode_cpu_ms * 1e-3):.0f}", "yes" if c.lossless else "no") for c in codecs)

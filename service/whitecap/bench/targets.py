@@ -131,7 +131,7 @@ def targets_table(results: list[Result], devices: tuple[str, ...], throughput: t
                   displays: tuple[Latency, ...] = ()) -> Table:
     """throughput: this run's throughput rows, which the bake and stream targets compare (bench.bake);
     displays: its leader's and followers' latencies."""
-    from whitecap.bench.bake import bake_targets, blender_note
+    from whitecap.bench.bake import bake_targets, blender_note, ceiling_note
 
     several = len(devices) > 1
     rows = tuple((f"{t.name} ({device})" if several else t.name, *t.row()[1:]) for device in devices
@@ -140,6 +140,7 @@ def targets_table(results: list[Result], devices: tuple[str, ...], throughput: t
     notes = ("full frame = height, displacement, finite-difference normals, Jacobian; one cascade unless named, "
              "its float32 height error beside its time. bake = `whitecap bake`, all outputs to half-float EXR.",
              blender_note(throughput),
+             *filter(None, (ceiling_note(throughput, device) for device in devices)),
              "stream: its slowest subscriber process; bound: the loopback socket's for as many readers, measured "
              "beside it. sea change: until every follower serves it. point query: at a repeated t, its frame "
              "cached, a follower's answer compared with the leader's (now, which may wait for the next tick's "
