@@ -1,6 +1,8 @@
 """The bake rows: `whitecap bake` timed as a user runs it, the disk's own bound beside it, and the bake's
 stages timed by its own clock."""
 
+import re
+
 import pytest
 
 from whitecap.bake.stages import STAGES
@@ -26,7 +28,7 @@ def test_the_stage_profile_times_every_stage_of_the_bakes_own_pipeline(device):
 
 def test_the_disk_bound_writes_and_fsyncs_files_of_the_bakes_size():
     row = disk_bound(200_000, "0:0", files=3)
-    assert row.fps is not None and row.fps > 0 and "3 files of 0.20 MB" in row.detail
+    assert row.fps is not None and row.fps > 0 and re.search(r"3 files of 0.20 MB, one after another, (direct|buffered) as the bake", row.detail)
     assert disk_bound(None, "0:0").fps is None
 
 

@@ -3,8 +3,10 @@
 import errno
 import fcntl
 import hashlib
+import mmap
 import os
 import shutil
+import threading
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,6 +15,7 @@ from whitecap.bake.stages import NO_CLOCK, StageClock
 
 PARTIAL_DIR = ".whitecap-partial"
 LOCK_FILE = ".whitecap.lock"
+DIRECT_BLOCK = 4096  # O_DIRECT aligns the buffer's address, the file offset and the length to the logical block
 
 
 class BakeError(RuntimeError):
@@ -79,15 +82,72 @@ def write_partial(folder: Path, name: str, data: bytes, clock: StageClock = NO_C
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         partial.parent.mkdir(exist_ok=True)
-        with open(partial, "wb", buffering=0) as f:
-            with clock("write"):
-                f.write(data)
-            with clock("fsync"):
-                os.fsync(f.fileno())
+        write_durable(partial, data, clock)
     except OSError as error:
         partial.unlink(missing_ok=True)
         raise BakeError(describe_os_error(error, target)) from None
     return PartialFile(folder, partial, FileRecord(name, digest, len(data)))
+
+
+def write_durable(path: Path, data: bytes, clock: StageClock = NO_CLOCK) -> str:
+    """data as the new file at path, on the device when this returns; how it went there: "direct" or
+    "buffered". A bake writes each file once and never reads it back, so where the file system takes
+    O_DIRECT the bytes go from an aligned buffer to the device, past the page cache: copying a 512²
+    frame's 4.2 MB into fresh page cache had cost about as much CPU as the encode (1.3-12 ms per file
+    here, against 0.8 direct, copy to the aligned buffer included)."""
+    if hasattr(os, "O_DIRECT") and _write_direct(path, data, clock):
+        return "direct"
+    with open(path, "wb", buffering=0) as f:
+        with clock("write"):
+            f.write(data)
+        with clock("fsync"):
+            os.fsync(f.fileno())
+    return "buffered"
+
+
+class _AlignedBuffer(threading.local):
+    """Each writer thread's buffer, page-aligned (anonymous mmap) and kept, so that its pages are not
+    faulted in again for every file."""
+
+    memory: mmap.mmap | None = None
+
+    def holding(self, data: bytes) -> memoryview:
+        """data, zero-padded to DIRECT_BLOCK, in this thread's buffer."""
+        padded = -(-len(data) // DIRECT_BLOCK) * DIRECT_BLOCK
+        if self.memory is None or len(self.memory) < padded:
+            self.memory = mmap.mmap(-1, max(padded, DIRECT_BLOCK))
+        self.memory[:len(data)] = data
+        self.memory[len(data):padded] = bytes(padded - len(data))
+        return memoryview(self.memory)[:padded]
+
+
+_aligned = _AlignedBuffer()
+
+
+def _write_direct(path: Path, data: bytes, clock: StageClock) -> bool:
+    """False, leaving no file, where the file system refuses O_DIRECT (EINVAL at the open or the write)."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_DIRECT, 0o644)
+    except OSError as error:
+        if error.errno == errno.EINVAL:
+            return False
+        raise
+    try:
+        with clock("write"):
+            view, written = _aligned.holding(data), 0
+            while written < len(view):
+                written += os.write(fd, view[written:])
+            os.ftruncate(fd, len(data))
+        with clock("fsync"):
+            os.fsync(fd)
+    except OSError as error:
+        os.close(fd)
+        if error.errno != errno.EINVAL:
+            raise
+        os.unlink(path)
+        return False
+    os.close(fd)
+    return True
 
 
 def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:

@@ -119,19 +119,20 @@ def _frame_files(out: Path) -> list[Path]:
 
 def disk_bound(bytes_per_frame: float | None, device: str, files: int = DISK_FILES) -> Throughput:
     """The disk's own rate for such a bake: files of the same size written and fsynced one after
-    another into a fresh folder, no EXR, no hash, no rename."""
+    another into a fresh folder the way the bake writes them (whitecap.bake.files.write_durable), no
+    EXR, no hash, no rename."""
+    from whitecap.bake.files import write_durable
+
     what = f"disk write + fsync only, {BAKE_SIZE}² frame's bytes"
     if not bytes_per_frame:
         return Throughput(what, device, None, "not measured: the uncompressed bake gave no size")
     data = os.urandom(int(bytes_per_frame))
     with tempfile.TemporaryDirectory(prefix="whitecap-bench-disk-") as folder:
         start = time.perf_counter()
-        for i in range(files):
-            with open(Path(folder) / f"{i}.bin", "wb", buffering=0) as f:
-                f.write(data)
-                os.fsync(f.fileno())
+        ways = {write_durable(Path(folder) / f"{i}.bin", data) for i in range(files)}
         seconds = (time.perf_counter() - start) / files
-    return Throughput(what, device, 1.0 / seconds, f"{files} files of {len(data) / 1e6:.2f} MB, one after another: "
+    return Throughput(what, device, 1.0 / seconds, f"{files} files of {len(data) / 1e6:.2f} MB, one after another, "
+                                                   f"{' and '.join(sorted(ways))} as the bake writes them: "
                                                    f"{ms(1e3 * seconds)} ms each, timed beside the bakes")
 
 
