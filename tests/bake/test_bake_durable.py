@@ -49,8 +49,20 @@ def _resident_pages(path: Path) -> int:
         os.close(fd)
 
 
+def _file_system(path: Path) -> str:
+    """The type of the file system holding path (its longest mount point in /proc/self/mounts)."""
+    resolved, best, kind = path.resolve(), Path("/"), ""
+    for line in Path("/proc/self/mounts").read_text().splitlines():
+        _, point, fs_type, *_ = line.split()
+        point = Path(point.replace("\\040", " "))
+        if resolved.is_relative_to(point) and len(point.parts) >= len(best.parts):
+            best, kind = point, fs_type
+    return kind
+
+
 def _on_disk(tmp_path: Path) -> Path:
-    if Path(tmp_path).resolve().is_relative_to("/dev/shm") or not _takes_direct(tmp_path):
+    if not Path("/proc/self/mounts").exists() or _file_system(tmp_path) in ("tmpfs", "ramfs") \
+            or not _takes_direct(tmp_path):
         pytest.skip("the test folder's file system takes no O_DIRECT or keeps every file in memory")
     return tmp_path
 
