@@ -44,8 +44,9 @@ def test_a_bake_pinned_to_one_core_runs_two_writers_and_one_on_every_core_gets_o
 def test_the_writer_pool_holds_frames_within_its_memory_and_never_fewer_than_two_writers():
     small = 512 * 512 * 8 * 2
     assert [writer_threads(small, cores) for cores in (1, 2, 16, 64)] == [2, 3, 17, 65]
-    huge = IN_FLIGHT_BYTES // 8
-    assert writer_threads(huge, 64) == 3  # 3 writers, 4 frames in flight, each twice: IN_FLIGHT_BYTES
+    huge = IN_FLIGHT_BYTES // 11
+    assert writer_threads(huge, 64) == 3  # 4 frames in flight, each twice, and 3 write buffers: 11 frames
+    assert writer_threads(huge + 1, 64) == 2
     assert writer_threads(IN_FLIGHT_BYTES, 64) == 2
 
 

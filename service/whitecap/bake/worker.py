@@ -26,7 +26,7 @@ from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 _KEPT_ENGINES = 2  # per worker process: a long-lived cluster serves one bake after another
-IN_FLIGHT_BYTES = 1 << 30  # frames queued or being written hold about this much at most (arrays and file bytes)
+IN_FLIGHT_BYTES = 1 << 30  # frames queued or being written hold about this much at most
 SYNC_EVERY_S = 0.2  # files renamed into place get their folders fsynced, and are reported, this often
 
 Written = tuple[int, float, tuple[PartialFile, ...]]  # index, t, the frame's files not yet in place
@@ -36,8 +36,9 @@ def writer_threads(frame_bytes: int, cores: int) -> int:
     """Threads encoding, hashing, writing and fsyncing files while the next frame is computed: one per
     usable core, so that every core can encode (the codec bound assumes as much), and one more to encode
     while another waits on its fsync; fewer where frames that size would hold more than IN_FLIGHT_BYTES,
-    never below two."""
-    return max(2, min(cores + 1, IN_FLIGHT_BYTES // (2 * frame_bytes) - 1))
+    never below two. W writers hold (W + 1) frames in flight, each as arrays and as file bytes, and
+    W aligned write buffers (whitecap.bake.files): (3 W + 2) frames' bytes."""
+    return max(2, min(cores + 1, (IN_FLIGHT_BYTES // frame_bytes - 2) // 3))
 
 
 class _Renamed:
