@@ -91,7 +91,7 @@ def write_partial(folder: Path, name: str, data: bytes, clock: StageClock = NO_C
 
 def write_durable(path: Path, data: bytes, clock: StageClock = NO_CLOCK) -> str:
     """data as the new file at path, on the device when this returns; how it went there: "direct" or
-    "buffered". A bake writes each file once and never reads it back, so where the file system takes
+    "buffered". A bake writes each file once and does not read it back, so where the file system takes
     O_DIRECT the bytes go from an aligned buffer to the device, past the page cache: copying a 512²
     frame's 4.2 MB into fresh page cache had cost about as much CPU as the encode (1.3-12 ms per file
     here, against 0.8 direct, copy to the aligned buffer included)."""
@@ -132,6 +132,7 @@ def _write_direct(path: Path, data: bytes, clock: StageClock) -> bool:
         if error.errno == errno.EINVAL:
             return False
         raise
+    refused = False
     try:
         with clock("write"):
             view, written = _aligned.holding(data), 0
@@ -141,13 +142,14 @@ def _write_direct(path: Path, data: bytes, clock: StageClock) -> bool:
         with clock("fsync"):
             os.fsync(fd)
     except OSError as error:
-        os.close(fd)
         if error.errno != errno.EINVAL:
             raise
+        refused = True
+    finally:
+        os.close(fd)
+    if refused:
         os.unlink(path)
-        return False
-    os.close(fd)
-    return True
+    return not refused
 
 
 def write_atomic(folder: Path, name: str, data: bytes) -> FileRecord:
