@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 from hypothesis import given, strategies as st
 
+from whitecap.bake import files
 from whitecap.bake.files import DIRECT_BLOCK, PARTIAL_DIR, BakeError, write_atomic, write_durable
 
 DIRECT = getattr(os, "O_DIRECT", 0)
@@ -82,16 +83,17 @@ def test_a_direct_file_leaves_the_page_cache_alone_where_a_buffered_one_fills_it
     assert write_durable(folder / "direct.bin", data) == "direct"
     with open(folder / "buffered.bin", "wb") as f:
         f.write(data)
-    assert _resident_pages(folder / "direct.bin") == 0
-    assert _resident_pages(folder / "buffered.bin") > 0
+    assert _resident_pages(folder / "direct.bin") <= 1  # the truncated tail may go through the cache (XFS, btrfs)
+    assert _resident_pages(folder / "buffered.bin") > 60
     assert (folder / "direct.bin").read_bytes() == data
 
 
 @pytest.mark.parametrize("refused_at", ["open", "write"])
 def test_a_file_system_refusing_direct_io_gets_the_same_bytes_written_buffered(tmp_path, monkeypatch, refused_at):
-    real_open, real_write = os.open, os.write
+    real_open, real_write, tries = os.open, os.write, []
 
     def refusing_open(path, flags, *args):
+        tries.extend([path] if flags & DIRECT else [])
         if refused_at == "open" and flags & DIRECT:
             raise OSError(errno.EINVAL, os.strerror(errno.EINVAL))
         return real_open(path, flags, *args)
@@ -103,9 +105,12 @@ def test_a_file_system_refusing_direct_io_gets_the_same_bytes_written_buffered(t
 
     monkeypatch.setattr(os, "open", refusing_open)
     monkeypatch.setattr(os, "write", refusing_write)
+    monkeypatch.setattr(files, "_refusing_direct", set())
     data = os.urandom(3 * DIRECT_BLOCK + 5)
     assert write_durable(tmp_path / "a.bin", data) == "buffered"
     assert (tmp_path / "a.bin").read_bytes() == data and os.listdir(tmp_path) == ["a.bin"]
+    assert write_durable(tmp_path / "b.bin", data) == "buffered" and (tmp_path / "b.bin").read_bytes() == data
+    assert tries == [tmp_path / "a.bin"]  # a file system that refused is not asked again
 
 
 def test_a_full_disk_in_a_direct_write_leaves_no_partial_and_no_open_file(tmp_path, monkeypatch):

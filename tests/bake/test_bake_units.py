@@ -11,7 +11,7 @@ from bake_helpers import SEA_FLAGS, run_bake, tree
 from pydantic import ValidationError
 
 from whitecap.bake import bake
-from whitecap.bake.cluster import split, tasks
+from whitecap.bake.cluster import _most_per_host, split, tasks
 from whitecap.bake.files import PARTIAL_DIR, BakeError, FileRecord, FolderLock, write_atomic
 from whitecap.bake.layout import blender_rgba, frame_paths
 from whitecap.bake.manifest import FrameRecord, Manifest
@@ -133,6 +133,11 @@ def test_a_damaged_manifest_is_refused_with_what_to_do(tmp_path):
     (tmp_path / "manifest.json").write_text("{not json")
     with pytest.raises(BakeError, match="--overwrite"):
         Manifest.load(tmp_path)
+
+
+def test_workers_on_one_host_share_its_cores():
+    assert _most_per_host(["tcp://127.0.0.1:4001", "tcp://127.0.0.1:4002", "tcp://10.0.0.7:4001"]) == 2
+    assert _most_per_host(["tcp://10.0.0.7:4001", "tcp://10.0.0.8:4001"]) == 1
 
 
 def test_work_is_split_into_contiguous_ranges_and_ordered_tasks():

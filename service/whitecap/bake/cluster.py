@@ -7,9 +7,11 @@ A task may still run elsewhere (a worker died, the scheduler balanced load): it 
 warm-up there, never different bytes.
 """
 
+import dataclasses
 import logging
 import math
 import socket
+from collections import Counter
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from urllib.parse import urlsplit
@@ -81,6 +83,12 @@ def _wait_for_a_worker(client) -> list[str]:
     return sorted(client.nthreads())
 
 
+def _most_per_host(addresses: list[str]) -> int:
+    """The most workers on one host, from their addresses: each one's writer pool takes that share of
+    its host's cores and memory."""
+    return max(Counter(urlsplit(address).hostname or address for address in addresses).values())
+
+
 def bake_distributed(job: BakeJob, todo: list[int], done: Callable[[FrameRecord, str], None], workers: int,
                      scheduler: str | None) -> int:
     """Bake todo on Dask workers, calling done(record, device) as frames finish; the worker count."""
@@ -90,6 +98,7 @@ def bake_distributed(job: BakeJob, todo: list[int], done: Callable[[FrameRecord,
         addresses = sorted(client.nthreads()) or _wait_for_a_worker(client)
         if not addresses:
             raise BakeError(f"the Dask cluster at {scheduler} has no workers; start one with `dask worker {scheduler}`")
+        job = dataclasses.replace(job, processes_per_host=_most_per_host(addresses))
         futures = [  # priority keeps a worker's tasks in frame order (Dask would run them newest first)
             client.submit(bake_frames, job, chunk, workers=[address], allow_other_workers=True, pure=False,
                           priority=-position)

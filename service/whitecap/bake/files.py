@@ -124,12 +124,19 @@ class _AlignedBuffer(threading.local):
 _aligned = _AlignedBuffer()
 
 
+_refusing_direct: set[int] = set()  # devices (st_dev) whose file system refused O_DIRECT: not tried again
+
+
 def _write_direct(path: Path, data: bytes, clock: StageClock) -> bool:
-    """False, leaving no file, where the file system refuses O_DIRECT (EINVAL at the open or the write)."""
+    """False, leaving no data, where the file system refuses O_DIRECT (EINVAL at the open or the write)."""
+    device = os.stat(path.parent).st_dev
+    if device in _refusing_direct:
+        return False
     try:
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_DIRECT, 0o644)
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_DIRECT, 0o666)
     except OSError as error:
         if error.errno == errno.EINVAL:
+            _refusing_direct.add(device)
             return False
         raise
     refused = False
@@ -148,6 +155,7 @@ def _write_direct(path: Path, data: bytes, clock: StageClock) -> bool:
     finally:
         os.close(fd)
     if refused:
+        _refusing_direct.add(device)
         os.unlink(path)
     return not refused
 

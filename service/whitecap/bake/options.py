@@ -89,6 +89,7 @@ class BakeJob:
     parameters: dict[str, Any]  # {"sea": ..., "ocean": ..., "bake": BakeOptions.identity()}
     out_dir: str
     device: str | None = None
+    processes_per_host: int = 1  # bake processes sharing a host's cores and memory (Dask workers on it)
 
     @classmethod
     def of(cls, config: OceanConfig, options: BakeOptions, out_dir: str, device: str | None = None) -> "BakeJob":

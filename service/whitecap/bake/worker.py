@@ -26,19 +26,19 @@ from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
 _KEPT_ENGINES = 2  # per worker process: a long-lived cluster serves one bake after another
-IN_FLIGHT_BYTES = 1 << 30  # frames queued or being written hold about this much at most
+IN_FLIGHT_BYTES = 1 << 30  # what a host's frames queued or being written aim to hold at most
 SYNC_EVERY_S = 0.2  # files renamed into place get their folders fsynced, and are reported, this often
 
 Written = tuple[int, float, tuple[PartialFile, ...]]  # index, t, the frame's files not yet in place
 
 
-def writer_threads(frame_bytes: int, cores: int) -> int:
+def writer_threads(frame_bytes: int, cores: int, budget: int = IN_FLIGHT_BYTES) -> int:
     """Threads encoding, hashing, writing and fsyncing files while the next frame is computed: one per
     usable core, so that every core can encode (the codec bound assumes as much), and one more to encode
-    while another waits on its fsync; fewer where frames that size would hold more than IN_FLIGHT_BYTES,
-    never below two. W writers hold (W + 1) frames in flight, each as arrays and as file bytes, and
-    W aligned write buffers (whitecap.bake.files): (3 W + 2) frames' bytes."""
-    return max(2, min(cores + 1, (IN_FLIGHT_BYTES // frame_bytes - 2) // 3))
+    while another waits on its fsync; fewer where frames that size would hold more than budget, never
+    below two. W writers hold about (4 W + 1) frames' bytes: W + 1 frames in flight as arrays, and each
+    writer's channel planes, file bytes and aligned write buffer (whitecap.bake.files)."""
+    return max(2, min(cores + 1, (budget // frame_bytes - 1) // 4))
 
 
 class _Renamed:
@@ -78,7 +78,9 @@ class FrameBaker:
         self.folder = Path(job.out_dir)
         self.device = self.ocean.backend.identity()
         self.clock = clock
-        self.writers = writer_threads(self._frame_bytes(settings.size, len(settings.patches)), usable_cores())
+        share = max(1, job.processes_per_host)
+        self.writers = writer_threads(self._frame_bytes(settings.size, len(settings.patches)),
+                                      max(1, usable_cores() // share), IN_FLIGHT_BYTES // share)
 
     def _frame_bytes(self, size: int, cascades: int) -> int:
         """About what one frame's arrays hold (its files, uncompressed, hold as much)."""
