@@ -21,7 +21,7 @@ from whitecap.bake.options import BakeJob, BakeOptions, frame_number
 from whitecap.bake.stages import NO_CLOCK, StageClock
 from whitecap.cores import usable_cores
 from whitecap.ocean import Frame, Ocean
-from whitecap.schema import CHANNELS, cascade_entries
+from whitecap.schema import CHANNELS
 from whitecap.sea import SeaState
 from whitecap.settings import OceanSettings
 
@@ -83,8 +83,8 @@ class FrameBaker:
                                       max(1, usable_cores() // share), IN_FLIGHT_BYTES // share)
 
     def _frame_bytes(self, size: int, cascades: int) -> int:
-        """About what one frame's arrays hold (its files, uncompressed, hold as much)."""
-        samples = sum(CHANNELS[name] for _, name in cascade_entries(self.options.file_outputs, range(cascades)))
+        """What one frame's arrays hold: every file output in every cascade, as the files hold them."""
+        samples = cascades * sum(CHANNELS[name] for name in self.options.file_outputs)
         return size * size * samples * (2 if self.options.precision == "half" else 4)
 
     def bake(self, index: int) -> FrameRecord:
