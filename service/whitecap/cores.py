@@ -32,10 +32,11 @@ def quota_cores(membership: Path, root: Path) -> int | None:
                       for folder in folders]
         else:
             continue
-        for quota, period in (limit for limit in limits if len(limit) == 2 and all(limit)):
-            if quota not in ("max", "-1") and int(period) > 0:
-                return math.ceil(int(quota) / int(period))
-            return None
+        found = next((limit for limit in limits if len(limit) == 2 and all(limit)), None)
+        if found is None:
+            continue
+        quota, period = found
+        return math.ceil(int(quota) / int(period)) if quota not in ("max", "-1") and int(period) > 0 else None
     return None
 
 
