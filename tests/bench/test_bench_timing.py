@@ -2,9 +2,12 @@
 
 import statistics
 
+import pytest
+
 from hypothesis import given, strategies as st
 
-from whitecap.bench.timing import Budget, Timing, is_stable, measure, median_interval
+from whitecap.bench.timing import (CPU_TICK_S, MIN_CPU_TICKS, Budget, Timing, cpu_per_frame_ms, is_stable, measure,
+                                   median_interval)
 
 
 @given(st.lists(st.floats(1e-6, 10.0), min_size=1, max_size=300))
@@ -39,3 +42,11 @@ def test_once_the_budget_is_spent_a_slow_case_stops_at_the_floor():
 def test_timing_reports_milliseconds():
     timing = Timing((0.002, 0.001, 0.004))
     assert (timing.median_ms, timing.min_ms, timing.max_ms) == (2.0, 1.0, 4.0)
+
+
+def test_cpu_per_frame_spans_the_first_and_last_polls_and_refuses_a_window_the_clock_cannot_resolve():
+    enough = MIN_CPU_TICKS * CPU_TICK_S
+    assert cpu_per_frame_ms([(3, 1.0), (5, 1.5), (7, 1.0 + 2 * enough)]) == pytest.approx(1e3 * 2 * enough / 4)
+    assert cpu_per_frame_ms([(3, 1.0), (12, 1.0)]) is None  # nine fast frames inside one tick read no CPU
+    assert cpu_per_frame_ms([(3, 1.0), (12, 1.0 + CPU_TICK_S)]) is None
+    assert cpu_per_frame_ms([(3, 1.0)]) is None and cpu_per_frame_ms([(3, 1.0), (3, 1.0 + enough)]) is None

@@ -2,10 +2,14 @@
 distribution-free confidence interval, repeats until the median is stable or the budget is spent."""
 
 import math
+import os
 import statistics
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+
+CPU_TICK_S = 1.0 / os.sysconf("SC_CLK_TCK")  # the step of a process's CPU time as /proc (and psutil) read it
+MIN_CPU_TICKS = 10  # a CPU window of fewer ticks is off by over 10 %
 
 
 @dataclass(frozen=True)
@@ -103,9 +107,14 @@ def files_rate(stamps_ns: Sequence[int]) -> float | None:
     return (len(stamps_ns) - 1) / ((stamps_ns[-1] - stamps_ns[0]) * 1e-9)
 
 
-def cpu_per_frame_ms(seen: Sequence[Sequence[float]]) -> float | None:
+def cpu_per_frame_ms(seen: Sequence[Sequence[float]], resolution_s: float = CPU_TICK_S) -> float | None:
     """From (frames finished, process CPU s) at each poll that saw a new frame, the CPU between the first
-    poll and the last per frame finished between them; None without two polls that far apart."""
+    poll and the last per frame finished between them; None without two polls that far apart, or where
+    the CPU between them is under MIN_CPU_TICKS of the clock's resolution (the kernel counts a process's
+    CPU in clock ticks, so a short window reads 0 or one tick whatever it cost)."""
     if len(seen) < 2 or seen[-1][0] <= seen[0][0]:
         return None
-    return 1e3 * (seen[-1][1] - seen[0][1]) / (seen[-1][0] - seen[0][0])
+    cpu_s = seen[-1][1] - seen[0][1]
+    if cpu_s < MIN_CPU_TICKS * resolution_s:
+        return None
+    return 1e3 * cpu_s / (seen[-1][0] - seen[0][0])
