@@ -5,8 +5,8 @@ VENV ?= .venv
 setup:
 	python3 -m venv $(VENV) && $(VENV)/bin/pip install -q -e '.[dev]'
 
-run: setup
-	$(VENV)/bin/whitecap serve
+run:  # the README's first line
+	python3 -m venv $(VENV) && $(VENV)/bin/pip install -q -e '.[intel-cpu]' && $(VENV)/bin/whitecap serve
 
 test:
 	bash .ci/run

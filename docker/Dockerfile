@@ -10,7 +10,10 @@ ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1
 RUN python -m venv /opt/whitecap
 WORKDIR /src
 COPY pyproject.toml ./
-RUN python -c "import tomllib; print(*tomllib.load(open('pyproject.toml', 'rb'))['project']['dependencies'], sep='\n')" \
+# --build-arg EXTRAS=intel-cpu adds pyproject's extras of those names (comma-separated): intel-cpu for a
+# host whose CPU PyPI's PoCL does not know (README, Devices)
+ARG EXTRAS=""
+RUN python -c "import os, tomllib; p = tomllib.load(open('pyproject.toml', 'rb'))['project']; print(*p['dependencies'], *(r for e in os.environ['EXTRAS'].split(',') if e for r in p['optional-dependencies'][e]), sep='\n')" \
         > requirements.txt \
     && /opt/whitecap/bin/pip install -r requirements.txt
 COPY README.md ./

@@ -12,7 +12,7 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
-from whitecap.runtime import list_devices
+from whitecap.runtime import compiler_refusal, list_devices, usable_devices
 from whitecap.strategies import runnable_strategies
 
 LARGEST_TESTED_SIZE = 2048
@@ -37,7 +37,7 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 
 def opencl_devices() -> list:
-    found = [d for d in list_devices() if d.fp64]
+    found = usable_devices()
     wanted = os.environ.get("WHITECAP_TEST_DEVICES")
     if wanted:
         found = [d for d in found if d.index in wanted.split(",")]
@@ -45,6 +45,17 @@ def opencl_devices() -> list:
 
 
 DEVICES = opencl_devices()
+
+
+def pytest_report_header() -> list[str]:
+    """Which devices the kernel tests run on, and why any other is left out."""
+    tested = {d.index for d in DEVICES}
+    lines = [f"OpenCL, tested: {d.label}" for d in DEVICES]
+    for d in list_devices():
+        if d.index not in tested:
+            why = "no fp64" if not d.fp64 else compiler_refusal(d) or "not in WHITECAP_TEST_DEVICES"
+            lines.append(f"OpenCL, left out: {d.label}: {why}")
+    return lines
 
 
 DEVICE_STRATEGIES = [(d.index, s) for d in DEVICES for s in runnable_strategies(d, LARGEST_TESTED_SIZE)]

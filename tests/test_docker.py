@@ -62,9 +62,15 @@ def test_the_dependency_list_is_read_from_pyproject(tmp_path):
     """The image's requirements are pyproject's runtime dependencies, by the Dockerfile's own command."""
     command = re.search(r'python -c "(.*?)"', DOCKERFILE, re.S).group(1)
     (tmp_path / "pyproject.toml").write_bytes((REPO / "pyproject.toml").read_bytes())
-    listed = subprocess.run([sys.executable, "-c", command], cwd=tmp_path, capture_output=True, text=True, check=True)
     project = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]
-    assert listed.stdout.splitlines() == project["dependencies"]
+
+    def listed(extras: str) -> list[str]:
+        return subprocess.run([sys.executable, "-c", command], cwd=tmp_path, capture_output=True, text=True, check=True,
+                              env={"EXTRAS": extras}).stdout.splitlines()
+
+    assert listed("") == project["dependencies"]
+    assert listed("intel-cpu") == project["dependencies"] + project["optional-dependencies"]["intel-cpu"]
+    assert 'ARG EXTRAS=""' in DOCKERFILE
 
 
 def test_every_copied_path_exists():

@@ -6,8 +6,8 @@ import pyopencl as cl
 import pytest
 
 from whitecap import opencl, strategies
-from whitecap.runtime import (KernelBuildError, NoDeviceError, Runtime, build_program, cache_dir, choose_device,
-                              kernel_dir)
+from whitecap.runtime import (KernelBuildError, NoDeviceError, Runtime, build_program, build_source, cache_dir,
+                              choose_device, kernel_dir)
 from whitecap.strategies import STRATEGIES, KernelArgs
 
 KERNEL_FILES = sorted(path.name for path in kernel_dir().glob("*.cl"))
@@ -46,12 +46,13 @@ def test_each_kernel_file_builds_alone(device, name):
 
 
 @pytest.mark.parametrize("strategy", sorted(STRATEGIES))
-def test_every_kernel_has_typed_arguments_in_its_own_order(device, strategy):
+def test_every_kernel_has_typed_arguments_in_its_own_order(device, strategy, monkeypatch, tmp_path):
+    monkeypatch.setenv("WHITECAP_CACHE_DIR", str(tmp_path))  # a source build: one from a cached binary has no arg info
     info = choose_device(device)[0]
     chosen = STRATEGIES[strategy](info, 64)
     source = "\n".join((kernel_dir() / name).read_text() for name in chosen.sources)
-    program = cl.Program(Runtime(info).context, source).build(
-        options=["-cl-kernel-arg-info", f"-I{kernel_dir()}", *(f"-D{k}={v}" for k, v in chosen.defines().items())])
+    program = build_source(Runtime(info).context, source,
+                           ["-cl-kernel-arg-info", f"-I{kernel_dir()}", *(f"-D{k}={v}" for k, v in chosen.defines().items())])
     for kernel in program.all_kernels():
         args = LAUNCH_ARGS[kernel.function_name]
         assert issubclass(args, KernelArgs)

@@ -3,6 +3,7 @@
 import math
 import os
 import threading
+import warnings
 import weakref
 from dataclasses import dataclass
 from functools import cached_property
@@ -12,8 +13,13 @@ from pathlib import Path
 import numpy as np
 import pyopencl as cl
 
+from whitecap.drivers import PROBE_SOURCE, refusal, register_environment_drivers
 from whitecap.errors import KernelBuildError, NoDeviceError
 
+register_environment_drivers()  # before the ICD loader's first platform query
+
+KINDS = ("gpu", "cpu", "other")  # the default's order of preference
+PREFERRED_CPU_PLATFORM = "Portable Computing Language"  # PoCL, where another CPU driver is there too
 HOST_MEMORY_KEPT = 6  # free output blocks kept per size for reuse
 
 
@@ -42,6 +48,10 @@ class DeviceInfo:
     def label(self) -> str:
         return f"{self.index} {self.name} ({self.platform}, {self.kind}{', fp64' if self.fp64 else ''})"
 
+    @property
+    def driver(self) -> str:
+        return f"{self.platform} {self.device.driver_version}"
+
 
 def _kind(device: cl.Device) -> str:
     if device.type & cl.device_type.GPU:
@@ -66,6 +76,12 @@ def list_devices() -> list[DeviceInfo]:
     return found
 
 
+def usable_devices(found: list[DeviceInfo] | None = None) -> list[DeviceInfo]:
+    """The devices with fp64 whose compiler builds a kernel, in the default's order of preference."""
+    usable = [d for d in (list_devices() if found is None else found) if d.fp64 and compiler_refusal(d) is None]
+    return sorted(usable, key=lambda d: (KINDS.index(d.kind), d.platform != PREFERRED_CPU_PLATFORM))
+
+
 def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
     """The device to use and why. spec (or WHITECAP_DEVICE): "P:D", "gpu", "cpu" or part of a name."""
     spec = spec or os.environ.get("WHITECAP_DEVICE") or None
@@ -74,21 +90,45 @@ def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
         raise NoDeviceError(
             "no OpenCL device found: install an OpenCL driver, e.g. `pip install pocl-binary-distribution`"
         )
-    usable = [d for d in found if d.fp64]
     if spec is None:
-        for kind in ("gpu", "cpu", "other"):
-            for d in usable:
-                if d.kind == kind:
-                    return d, f"default: the first {kind} device with fp64"
-        raise NoDeviceError(_no_fp64(found))
+        usable = usable_devices(found)
+        if not usable:
+            raise NoDeviceError(_none_usable(found))
+        return usable[0], f"default: the first {usable[0].kind} device with fp64"
     wanted = spec.strip().lower()
     for d in found:
         if wanted in (d.index, d.kind) or wanted in d.name.lower() or wanted in d.platform.lower():
             if not d.fp64:
                 raise NoDeviceError(_no_fp64([d]))
+            if (refused := compiler_refusal(d)) is not None:
+                raise NoDeviceError(f"device={spec!r} is {d.label}: {refused}")
             return d, f"chosen by device={spec!r}"
     labels = "; ".join(d.label for d in found)
     raise NoDeviceError(f"device={spec!r} matches no OpenCL device; found: {labels}")
+
+
+_REFUSALS: dict[str, str | None] = {}
+
+
+def compiler_refusal(info: DeviceInfo) -> str | None:
+    """Why the device's compiler cannot build whitecap's kernels (one line), or None where it can: a
+    one-line fp64 kernel, built once per device for the process."""
+    shared = _device_context(info)
+    with shared.lock:
+        if info.index not in _REFUSALS:
+            try:
+                build_source(shared.context, PROBE_SOURCE, [])
+                _REFUSALS[info.index] = None
+            except cl.RuntimeError as error:
+                _REFUSALS[info.index] = refusal(str(error), info.driver)
+        return _REFUSALS[info.index]
+
+
+def _none_usable(found: list[DeviceInfo]) -> str:
+    if not any(d.fp64 for d in found):
+        return _no_fp64(found)
+    refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in found if d.fp64)
+    return f"no OpenCL device here builds whitecap's kernels: {refused}"
 
 
 def _no_fp64(devices: list[DeviceInfo]) -> str:
@@ -133,12 +173,20 @@ def _build(context: cl.Context, sources: tuple[str, ...], defines: dict[str, int
     folder = kernel_dir()
     source = "\n".join((folder / name).read_text() for name in sources)
     options = [f"-I{folder}", *(f"-D{k}={v}" for k, v in sorted(defines.items()))]
-    cache = cache_dir()
-    cache.mkdir(parents=True, exist_ok=True)
     try:
-        return cl.Program(context, source).build(options=options, cache_dir=str(cache))
+        return build_source(context, source, options)
     except cl.RuntimeError as error:
         raise KernelBuildError(sources, options, str(error)) from None
+
+
+def build_source(context: cl.Context, source: str, options: list[str]) -> cl.Program:
+    """A build through the kernel cache. A build that succeeds says nothing: some compilers log their
+    progress and vectoriser remarks on success, which pyopencl would raise as a CompilerWarning."""
+    cache = cache_dir()
+    cache.mkdir(parents=True, exist_ok=True)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", cl.CompilerWarning)
+        return cl.Program(context, source).build(options=options, cache_dir=str(cache))
 
 
 class HostMemory:

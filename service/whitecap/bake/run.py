@@ -57,6 +57,10 @@ def bake(
     only); overwrite discards an existing bake with other parameters. workers > 0 runs a local
     Dask cluster of that many processes; scheduler uses an existing Dask cluster instead.
     """
+    if options.backend == "opencl" and scheduler is None:  # this host's device: refused before OUT_DIR is touched
+        from whitecap.runtime import choose_device
+
+        choose_device(device)
     folder = Path(out_dir).absolute()
     prepare_folder(folder)
     job = BakeJob.of(config, options, str(folder), device)

@@ -8,7 +8,7 @@ from whitecap.bench.grid import NORMALS, OUTPUT_SETS, REFERENCE, SIZES, WHITECAP
 from whitecap.bench.load import LoadSettings
 from whitecap.config import OceanConfig, add_config_options, config_from_args
 from whitecap.errors import WhitecapError
-from whitecap.runtime import choose_device, list_devices
+from whitecap.runtime import choose_device, usable_devices
 
 LOAD = LoadSettings()
 
@@ -83,7 +83,7 @@ def grid_from_args(args: argparse.Namespace, devices: tuple[str, ...]) -> Grid:
 
 def run(args: argparse.Namespace) -> int:
     config = config_from_args(args)
-    found = [d for d in list_devices() if d.fp64]
+    found = usable_devices()
     chosen = [choose_device(spec)[0] for spec in args.devices] if args.devices else found
     if not chosen:
         choose_device(None)  # raises NoDeviceError with its advice

@@ -1,0 +1,104 @@
+"""OpenCL drivers: the environment's own handed to the ICD loader, a device whose compiler refuses
+whitecap's kernels found before any kernel is built, and said in one line that names what to install."""
+
+import sys
+import tomllib
+from pathlib import Path
+
+import pytest
+
+from whitecap.bake.options import BakeOptions
+from whitecap.bake.run import bake
+from whitecap.config import load_config
+from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, environment_drivers, register_environment_drivers,
+                              refusal, with_drivers)
+from whitecap.runtime import (KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
+                              list_devices, usable_devices)
+from whitecap.strategies import STRATEGIES
+
+REPO = Path(__file__).resolve().parents[1]
+# what PoCL 3.0's compiler says on a CPU its LLVM 14 does not know (an AMD Zen 5 here)
+POCL_UNKNOWN_CPU_LOG = """clBuildProgram failed: BUILD_PROGRAM_FAILURE - clBuildProgram failed: BUILD_PROGRAM_FAILURE
+Build on <pyopencl.Device 'pthread-AMD EPYC' on 'Portable Computing Language' at 0x55f854c5d7b0>:
+error: unknown target CPU 'generic'
+Device pthread-AMD EPYC failed to build the program
+"""
+
+
+def test_the_environments_drivers_follow_those_the_user_named_once_each(tmp_path):
+    (tmp_path / "lib").mkdir()
+    assert environment_drivers(tmp_path) == []
+    driver = tmp_path / "lib" / ENVIRONMENT_DRIVERS[0]
+    driver.write_bytes(b"")
+    assert environment_drivers(tmp_path) == [driver]
+    assert with_drivers(None, [driver]) == str(driver)
+    assert with_drivers("/opt/a.so", [driver]) == f"/opt/a.so:{driver}"
+    assert with_drivers(f"{driver}:/opt/a.so", [driver]) == f"{driver}:/opt/a.so"
+    assert with_drivers(None, []) is None and with_drivers("", []) is None
+    environ = {"OCL_ICD_FILENAMES": "/opt/a.so"}
+    register_environment_drivers(environ, tmp_path)
+    register_environment_drivers(environ, tmp_path)
+    assert environ == {"OCL_ICD_FILENAMES": f"/opt/a.so:{driver}"}
+    untouched: dict[str, str] = {}
+    register_environment_drivers(untouched, tmp_path / "empty")
+    assert untouched == {}
+
+
+def test_an_unknown_cpu_is_said_with_what_to_install_and_any_other_refusal_with_its_error_line():
+    said = refusal(POCL_UNKNOWN_CPU_LOG, "Portable Computing Language 3.0-rc2")
+    assert said.startswith("Portable Computing Language 3.0-rc2's compiler does not know this CPU")
+    assert f"pip install {' '.join(CPU_FALLBACK)}" in said and "\n" not in said
+    other = refusal("Compilation started\nerror: kernel uses 'double' but cl_khr_fp64 is off\nmore", "Some CL 1.0")
+    assert other == "Some CL 1.0's compiler refuses a one-line kernel: error: kernel uses 'double' but cl_khr_fp64 is off"
+    assert refusal("", "Some CL 1.0").endswith(": no build log")
+
+
+def test_the_intel_cpu_extra_installs_the_packages_the_refusal_names():
+    extras = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    names = [requirement.split(">=")[0].split(";")[0].strip() for requirement in extras["intel-cpu"]]
+    assert names == list(CPU_FALLBACK)
+
+
+def test_the_probe_agrees_with_the_kernels_on_every_device():
+    """A device the probe passes builds whitecap's kernels; one it refuses fails them for the same cause."""
+    checked = [d for d in list_devices() if d.fp64]
+    assert checked, "no OpenCL device with fp64 here"
+    for info in checked:
+        said = compiler_refusal(info)
+        defines = STRATEGIES["groups"](info, 64).defines()
+        if said is None:
+            assert build_program(info, ("surface.cl",), defines).all_kernels()
+            continue
+        with pytest.raises(KernelBuildError) as error:
+            build_program(info, ("surface.cl",), defines)
+        assert said == refusal(error.value.log, info.driver)
+    assert usable_devices() == [d for d in usable_devices() if compiler_refusal(d) is None]
+
+
+def test_a_refused_device_is_passed_over_by_default_and_refused_by_name():
+    refused = [d for d in list_devices() if d.fp64 and compiler_refusal(d) is not None]
+    if not refused:
+        pytest.skip("every OpenCL device here builds whitecap's kernels")
+    for info in refused:
+        with pytest.raises(NoDeviceError, match=f"device='{info.index}' is .*: {info.driver}'s compiler"):
+            choose_device(info.index)
+    usable = usable_devices()
+    if usable:
+        assert choose_device(None)[0] == usable[0] and usable[0] not in refused
+    else:
+        with pytest.raises(NoDeviceError, match="no OpenCL device here builds whitecap's kernels"):
+            choose_device(None)
+
+
+def test_the_environments_intel_runtime_reaches_the_loader():
+    if not environment_drivers(Path(sys.prefix)):
+        pytest.skip("no OpenCL driver library in this environment's lib folder (whitecap's intel-cpu extra)")
+    assert any(d.platform.startswith("Intel") for d in list_devices())
+
+
+def test_a_bake_on_a_device_it_cannot_use_leaves_its_folder_untouched(tmp_path):
+    out = tmp_path / "bake"
+    with pytest.raises(NoDeviceError, match="matches no OpenCL device"):
+        bake(load_config(None), BakeOptions(frames=2, fps=24), out, device="no-such-accelerator", progress=False)
+    assert not out.exists()
+
