@@ -1,5 +1,6 @@
 """A user's mistake is one line and exit 2; a bug keeps its traceback and exits 1."""
 
+import os
 import socket
 import subprocess
 import sys
@@ -73,3 +74,13 @@ def test_a_bug_keeps_its_traceback_and_exits_1(bug, said):
     done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, timeout=120)
     assert done.returncode == 1
     assert "Traceback" in done.stderr and said in done.stderr
+
+
+def test_a_reader_that_leaves_early_ends_the_command_quietly():
+    """`whitecap info | head -1`: the rest of its lines meet a closed pipe, and exit 141 as a shell tool does."""
+    reader, writer = os.pipe()
+    os.close(reader)
+    done = subprocess.run([sys.executable, "-m", "whitecap.cli", "info"], stdout=writer, stderr=subprocess.PIPE,
+                          text=True, timeout=120)
+    os.close(writer)
+    assert done.returncode == 141 and "Traceback" not in done.stderr, done.stderr

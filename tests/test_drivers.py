@@ -13,7 +13,7 @@ from whitecap.config import load_config
 from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, environment_drivers, register_environment_drivers,
                               refusal, with_drivers)
 from whitecap.runtime import (KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
-                              list_devices, usable_devices)
+                              device_line, list_devices, usable_devices)
 from whitecap.strategies import STRATEGIES
 
 REPO = Path(__file__).resolve().parents[1]
@@ -67,8 +67,9 @@ def test_the_probe_agrees_with_the_kernels_on_every_device():
         said = compiler_refusal(info)
         defines = STRATEGIES["groups"](info, 64).defines()
         if said is None:
-            assert build_program(info, ("surface.cl",), defines).all_kernels()
+            assert build_program(info, ("surface.cl",), defines).all_kernels() and device_line(info) == info.label
             continue
+        assert device_line(info) == f"{info.label}: not usable: {said}"
         with pytest.raises(KernelBuildError) as error:
             build_program(info, ("surface.cl",), defines)
         assert said == refusal(error.value.log, info.driver)

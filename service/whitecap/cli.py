@@ -6,6 +6,7 @@ on stderr and exit code 2; anything else is a bug and keeps its traceback (exit 
 import argparse
 import difflib
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -90,7 +91,9 @@ def main(argv: list[str] | None = None) -> int:
                     + f"; commands: {', '.join(COMMANDS)}")
     args = build_parser(argv[0] if argv[0] in COMMANDS else None).parse_args(argv)
     try:
-        return int(importlib.import_module(args.module).run(args) or 0)
+        code = int(importlib.import_module(args.module).run(args) or 0)
+        sys.stdout.flush()  # here, where a closed pipe is caught, not at the interpreter's exit
+        return code
     except (WhitecapError, NoDeviceError) as error:
         return fail(str(error).splitlines()[0])
     except KernelBuildError as error:  # the build log, not a traceback, says what went wrong
@@ -98,6 +101,9 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # its reader left (`whitecap info | head -1`): nothing more to say, as a shell tool
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that exit's flush finds no pipe
+        return 141
 
 
 def fail(message: str) -> int:

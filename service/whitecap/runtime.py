@@ -124,6 +124,12 @@ def compiler_refusal(info: DeviceInfo) -> str | None:
         return _REFUSALS[info.index]
 
 
+def device_line(info: DeviceInfo) -> str:
+    """The device's label, and why it is passed over where its compiler refuses."""
+    refused = compiler_refusal(info) if info.fp64 else None
+    return info.label if refused is None else f"{info.label}: not usable: {refused}"
+
+
 def _none_usable(found: list[DeviceInfo]) -> str:
     if not any(d.fp64 for d in found):
         return _no_fp64(found)

@@ -4,7 +4,7 @@ import argparse
 from pathlib import Path
 
 from whitecap.config import load_config
-from whitecap.runtime import NoDeviceError, cache_dir, choose_device, compiler_refusal, kernel_dir, list_devices
+from whitecap.runtime import NoDeviceError, cache_dir, choose_device, device_line, kernel_dir, list_devices
 from whitecap.strategies import choose_strategy
 
 
@@ -23,8 +23,7 @@ def run(args: argparse.Namespace) -> int:
     found = list_devices()
     print("OpenCL devices:")
     for d in found:
-        refused = compiler_refusal(d) if d.fp64 else None
-        print(f"  {d.label}" + ("" if refused is None else f": not usable: {refused}"))
+        print(f"  {device_line(d)}")
     if not found:
         print("  (none)")
     try:

@@ -134,9 +134,9 @@ class Service:
         """The devices the service's backend could use (OpenCL's are listed only with that backend)."""
         if self.options.backend != "opencl":
             return [self.device_label()]
-        from whitecap.runtime import list_devices
+        from whitecap.runtime import device_line, list_devices
 
-        return [d.label for d in list_devices()]
+        return [device_line(d) for d in list_devices()]
 
     def info(self) -> dict:
         ocean = self.sim.ocean()
