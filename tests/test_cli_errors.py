@@ -76,11 +76,12 @@ def test_a_bug_keeps_its_traceback_and_exits_1(bug, said):
     assert "Traceback" in done.stderr and said in done.stderr
 
 
-def test_a_reader_that_leaves_early_ends_the_command_quietly():
+@pytest.mark.parametrize("chosen", ["", "no-such-accelerator"])  # the command succeeding, and failing
+def test_a_reader_that_leaves_early_ends_the_command_quietly(chosen):
     """`whitecap info | head -1`: the rest of its lines meet a closed pipe, and exit 141 as a shell tool does."""
     reader, writer = os.pipe()
     os.close(reader)
     done = subprocess.run([sys.executable, "-m", "whitecap.cli", "info"], stdout=writer, stderr=subprocess.PIPE,
-                          text=True, timeout=120)
+                          text=True, timeout=120, env={**os.environ, "WHITECAP_DEVICE": chosen})
     os.close(writer)
     assert done.returncode == 141 and "Traceback" not in done.stderr, done.stderr

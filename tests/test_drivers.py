@@ -1,7 +1,6 @@
 """OpenCL drivers: the environment's own handed to the ICD loader, a device whose compiler refuses
 whitecap's kernels found before any kernel is built, and said in one line that names what to install."""
 
-import sys
 import tomllib
 from pathlib import Path
 
@@ -10,8 +9,8 @@ import pytest
 from whitecap.bake.options import BakeOptions
 from whitecap.bake.run import bake
 from whitecap.config import load_config
-from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, environment_drivers, register_environment_drivers,
-                              refusal, with_drivers)
+from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, environment_drivers, install_prefixes,
+                              register_environment_drivers, refusal, vendor_libraries, with_drivers)
 from whitecap.runtime import (KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
                               device_line, list_devices, usable_devices)
 from whitecap.strategies import STRATEGIES
@@ -27,21 +26,40 @@ Device pthread-AMD EPYC failed to build the program
 
 def test_the_environments_drivers_follow_those_the_user_named_once_each(tmp_path):
     (tmp_path / "lib").mkdir()
-    assert environment_drivers(tmp_path) == []
+    assert environment_drivers([tmp_path]) == []
     driver = tmp_path / "lib" / ENVIRONMENT_DRIVERS[0]
     driver.write_bytes(b"")
-    assert environment_drivers(tmp_path) == [driver]
+    assert environment_drivers([tmp_path / "none", tmp_path, tmp_path]) == [driver]
     assert with_drivers(None, [driver]) == str(driver)
     assert with_drivers("/opt/a.so", [driver]) == f"/opt/a.so:{driver}"
     assert with_drivers(f"{driver}:/opt/a.so", [driver]) == f"{driver}:/opt/a.so"
     assert with_drivers(None, []) is None and with_drivers("", []) is None
     environ = {"OCL_ICD_FILENAMES": "/opt/a.so"}
-    register_environment_drivers(environ, tmp_path)
-    register_environment_drivers(environ, tmp_path)
+    register_environment_drivers(environ, [tmp_path], [])
+    register_environment_drivers(environ, [tmp_path], [])
     assert environ == {"OCL_ICD_FILENAMES": f"/opt/a.so:{driver}"}
     untouched: dict[str, str] = {}
-    register_environment_drivers(untouched, tmp_path / "empty")
+    register_environment_drivers(untouched, [tmp_path / "empty"], [])
     assert untouched == {}
+
+
+def test_a_driver_named_already_by_another_path_or_by_the_loaders_vendor_files_is_not_added_twice(tmp_path):
+    (tmp_path / "lib").mkdir()
+    driver = tmp_path / "lib" / ENVIRONMENT_DRIVERS[0]
+    versioned = tmp_path / "lib" / f"{ENVIRONMENT_DRIVERS[0]}.2026.22"
+    versioned.write_bytes(b"")
+    driver.symlink_to(versioned.name)
+    assert with_drivers(str(versioned), [driver]) == str(versioned)  # the same file
+    assert with_drivers(f"/opt/oneapi/lib/{ENVIRONMENT_DRIVERS[0]}", [driver]) == f"/opt/oneapi/lib/{ENVIRONMENT_DRIVERS[0]}"
+    assert with_drivers(None, [driver], [f"/opt/intel/lib/{ENVIRONMENT_DRIVERS[0]}.1"]) is None  # a system install
+    assert with_drivers(None, [driver], ["libpocl.so.2"]) == str(driver)
+    vendors = tmp_path / "vendors"
+    vendors.mkdir()
+    (vendors / "pocl.icd").write_text("libpocl.so.2\n")
+    (vendors / "intel.icd").write_text(f"{versioned}\n")
+    (vendors / "gone.icd").write_text("/opt/nowhere/libgone.so\n")  # a file that is not there names nothing
+    assert vendor_libraries(vendors) == [str(versioned), "libpocl.so.2"]
+    assert vendor_libraries(tmp_path / "no-such-folder") == []
 
 
 def test_an_unknown_cpu_is_said_with_what_to_install_and_any_other_refusal_with_its_error_line():
@@ -81,8 +99,16 @@ def test_a_refused_device_is_passed_over_by_default_and_refused_by_name():
     if not refused:
         pytest.skip("every OpenCL device here builds whitecap's kernels")
     for info in refused:
-        with pytest.raises(NoDeviceError, match=f"device='{info.index}' is .*: {info.driver}'s compiler"):
+        with pytest.raises(NoDeviceError) as error:
             choose_device(info.index)
+        assert str(error.value) == (f"device='{info.index}' matches no device whose compiler builds whitecap's "
+                                    f"kernels: {info.label}: {compiler_refusal(info)}")
+        said = compiler_refusal(info)
+        assert device_line(info, probe=False) == device_line(info) == f"{info.label}: not usable: {said}"
+    for kind in {info.kind for info in refused}:  # a kind matching a refused device and a usable one takes the usable
+        usable_of_kind = [d for d in usable_devices() if d.kind == kind]
+        if usable_of_kind:
+            assert choose_device(kind)[0] == usable_of_kind[0]
     usable = usable_devices()
     if usable:
         assert choose_device(None)[0] == usable[0] and usable[0] not in refused
@@ -92,7 +118,7 @@ def test_a_refused_device_is_passed_over_by_default_and_refused_by_name():
 
 
 def test_the_environments_intel_runtime_reaches_the_loader():
-    if not environment_drivers(Path(sys.prefix)):
+    if not environment_drivers(install_prefixes()):
         pytest.skip("no OpenCL driver library in this environment's lib folder (whitecap's intel-cpu extra)")
     assert any(d.platform.startswith("Intel") for d in list_devices())
 

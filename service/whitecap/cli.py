@@ -7,6 +7,7 @@ import argparse
 import difflib
 import importlib
 import os
+import select
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -81,7 +82,27 @@ def _version() -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
+    """The command's exit code; its output flushed here, so that a reader who left early (`whitecap info |
+    head -1`) ends it quietly with 141, as a shell tool, on every path."""
+    try:
+        code = _command(sys.argv[1:] if argv is None else argv)
+        sys.stdout.flush()
+        return code
+    except BrokenPipeError:
+        if not _stdout_closed():
+            raise  # another pipe or socket: a bug keeps its traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that exit's flush finds no pipe
+        return 141
+
+
+def _stdout_closed() -> bool:
+    """Whether standard output's reader has gone (a pipe's writer polls POLLERR once no reader is left)."""
+    poller = select.poll()
+    poller.register(sys.stdout.fileno(), select.POLLOUT)
+    return any(events & (select.POLLERR | select.POLLHUP) for _, events in poller.poll(0))
+
+
+def _command(argv: list[str]) -> int:
     if not argv:
         build_parser().print_help()
         return 2
@@ -91,9 +112,7 @@ def main(argv: list[str] | None = None) -> int:
                     + f"; commands: {', '.join(COMMANDS)}")
     args = build_parser(argv[0] if argv[0] in COMMANDS else None).parse_args(argv)
     try:
-        code = int(importlib.import_module(args.module).run(args) or 0)
-        sys.stdout.flush()  # here, where a closed pipe is caught, not at the interpreter's exit
-        return code
+        return int(importlib.import_module(args.module).run(args) or 0)
     except (WhitecapError, NoDeviceError) as error:
         return fail(str(error).splitlines()[0])
     except KernelBuildError as error:  # the build log, not a traceback, says what went wrong
@@ -101,9 +120,6 @@ def main(argv: list[str] | None = None) -> int:
         return 1
     except KeyboardInterrupt:
         return 130
-    except BrokenPipeError:  # its reader left (`whitecap info | head -1`): nothing more to say, as a shell tool
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that exit's flush finds no pipe
-        return 141
 
 
 def fail(message: str) -> int:

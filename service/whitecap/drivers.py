@@ -2,8 +2,10 @@
 device's compiler refuses whitecap's kernels, said so that its user knows what to install."""
 
 import os
+import site
 import sys
-from collections.abc import MutableMapping
+import sysconfig
+from collections.abc import MutableMapping, Sequence
 from pathlib import Path
 
 # Driver libraries that wheels install into the environment's lib folder. The .icd files beside them
@@ -22,20 +24,50 @@ __kernel void probe(__global double *x) { x[get_global_id(0)] *= 2.0; }
 """
 
 
-def environment_drivers(prefix: Path) -> list[Path]:
-    return [prefix / "lib" / name for name in ENVIRONMENT_DRIVERS if (prefix / "lib" / name).is_file()]
+def install_prefixes() -> list[Path]:
+    """Where pip puts a wheel's data files: the environment, the interpreter's data path, the user's base."""
+    return list(dict.fromkeys(Path(p) for p in (sys.prefix, sysconfig.get_path("data"), site.USER_BASE) if p))
 
 
-def with_drivers(filenames: str | None, drivers: list[Path]) -> str | None:
-    """OCL_ICD_FILENAMES with the drivers added after those it names already."""
+def environment_drivers(prefixes: list[Path]) -> list[Path]:
+    """The driver libraries in those prefixes' lib folders, the first of each name."""
+    found: dict[str, Path] = {}
+    for prefix in prefixes:
+        for name in ENVIRONMENT_DRIVERS:
+            if name not in found and (prefix / "lib" / name).is_file():
+                found[name] = prefix / "lib" / name
+    return list(found.values())
+
+
+def with_drivers(filenames: str | None, drivers: list[Path], vendors: Sequence[str] = ()) -> str | None:
+    """OCL_ICD_FILENAMES with the drivers added after those it names already, leaving out a driver whose
+    library it or the loader's vendor files (`vendors`: the libraries they name) name already, by any
+    path or version suffix: one library loaded twice would be two platforms, two runtimes in one process."""
     listed = [name for name in (filenames or "").split(":") if name]
-    return ":".join(listed + [str(d) for d in drivers if str(d) not in listed]) or None
+    known = {_library(os.path.realpath(name)) for name in listed} | {_library(name) for name in vendors}
+    return ":".join(listed + [str(d) for d in drivers if _library(str(d)) not in known]) or None
+
+
+def _library(path: str) -> str:
+    return Path(path).name.split(".so")[0]
+
+
+def vendor_libraries(folder: Path = Path("/etc/OpenCL/vendors")) -> list[str]:
+    """The libraries the loader's .icd files name: a bare name (found on the library path) or a file that is there."""
+    try:
+        named = [path.read_text(errors="replace").strip() for path in sorted(folder.glob("*.icd"))]
+    except OSError:
+        return []
+    return [name for name in named if name and ("/" not in name or Path(name).is_file())]
 
 
 def register_environment_drivers(environ: MutableMapping[str, str] = os.environ,
-                                 prefix: Path = Path(sys.prefix)) -> None:
-    """Hands this environment's driver libraries to the ICD loader; before its first platform query."""
-    value = with_drivers(environ.get("OCL_ICD_FILENAMES"), environment_drivers(prefix))
+                                 prefixes: list[Path] | None = None, vendors: list[str] | None = None) -> None:
+    """Hands the drivers pip installed to the ICD loader; before its first platform query."""
+    drivers = environment_drivers(install_prefixes() if prefixes is None else prefixes)
+    if not drivers:
+        return
+    value = with_drivers(environ.get("OCL_ICD_FILENAMES"), drivers, vendor_libraries() if vendors is None else vendors)
     if value is not None:
         environ["OCL_ICD_FILENAMES"] = value
 

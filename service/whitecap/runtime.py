@@ -78,12 +78,17 @@ def list_devices() -> list[DeviceInfo]:
 
 def usable_devices(found: list[DeviceInfo] | None = None) -> list[DeviceInfo]:
     """The devices with fp64 whose compiler builds a kernel, in the default's order of preference."""
-    usable = [d for d in (list_devices() if found is None else found) if d.fp64 and compiler_refusal(d) is None]
-    return sorted(usable, key=lambda d: (KINDS.index(d.kind), d.platform != PREFERRED_CPU_PLATFORM))
+    return [d for d in _preferred(list_devices() if found is None else found) if compiler_refusal(d) is None]
+
+
+def _preferred(found: list[DeviceInfo]) -> list[DeviceInfo]:
+    """Those with fp64, GPUs first, then CPUs (PoCL before another driver), then the rest."""
+    return sorted((d for d in found if d.fp64), key=lambda d: (KINDS.index(d.kind), d.platform != PREFERRED_CPU_PLATFORM))
 
 
 def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
-    """The device to use and why. spec (or WHITECAP_DEVICE): "P:D", "gpu", "cpu" or part of a name."""
+    """The device to use and why. spec (or WHITECAP_DEVICE): "P:D", "gpu", "cpu" or part of a name; of
+    several it matches, the first usable in the default's order. Only the devices tried are probed."""
     spec = spec or os.environ.get("WHITECAP_DEVICE") or None
     found = list_devices()
     if not found:
@@ -91,49 +96,58 @@ def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
             "no OpenCL device found: install an OpenCL driver, e.g. `pip install pocl-binary-distribution`"
         )
     if spec is None:
-        usable = usable_devices(found)
-        if not usable:
+        chosen = next((d for d in _preferred(found) if compiler_refusal(d) is None), None)
+        if chosen is None:
             raise NoDeviceError(_none_usable(found))
-        return usable[0], f"default: the first {usable[0].kind} device with fp64"
+        return chosen, f"default: the first {chosen.kind} device with fp64"
     wanted = spec.strip().lower()
-    for d in found:
-        if wanted in (d.index, d.kind) or wanted in d.name.lower() or wanted in d.platform.lower():
-            if not d.fp64:
-                raise NoDeviceError(_no_fp64([d]))
-            if (refused := compiler_refusal(d)) is not None:
-                raise NoDeviceError(f"device={spec!r} is {d.label}: {refused}")
-            return d, f"chosen by device={spec!r}"
-    labels = "; ".join(d.label for d in found)
-    raise NoDeviceError(f"device={spec!r} matches no OpenCL device; found: {labels}")
+    matching = [d for d in found
+                if wanted in (d.index, d.kind) or wanted in d.name.lower() or wanted in d.platform.lower()]
+    if not matching:
+        labels = "; ".join(d.label for d in found)
+        raise NoDeviceError(f"device={spec!r} matches no OpenCL device; found: {labels}")
+    if not any(d.fp64 for d in matching):
+        raise NoDeviceError(_no_fp64(matching))
+    chosen = next((d for d in _preferred(matching) if compiler_refusal(d) is None), None)
+    if chosen is None:
+        refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in _preferred(matching))
+        raise NoDeviceError(f"device={spec!r} matches no device whose compiler builds whitecap's kernels: {refused}")
+    return chosen, f"chosen by device={spec!r}"
 
 
 _REFUSALS: dict[str, str | None] = {}
+_PROBING = threading.Lock()  # apart from the devices' build locks: a probe never waits on a frame's build
 
 
 def compiler_refusal(info: DeviceInfo) -> str | None:
     """Why the device's compiler cannot build whitecap's kernels (one line), or None where it can: a
     one-line fp64 kernel, built once per device for the process."""
-    shared = _device_context(info)
-    with shared.lock:
+    if info.index in _REFUSALS:
+        return _REFUSALS[info.index]
+    with _PROBING:
         if info.index not in _REFUSALS:
             try:
-                build_source(shared.context, PROBE_SOURCE, [])
+                build_source(_device_context(info).context, PROBE_SOURCE, [])
                 _REFUSALS[info.index] = None
-            except cl.RuntimeError as error:
+            except cl.Error as error:  # a context it cannot open, or a build it refuses
                 _REFUSALS[info.index] = refusal(str(error), info.driver)
         return _REFUSALS[info.index]
 
 
-def device_line(info: DeviceInfo) -> str:
-    """The device's label, and why it is passed over where its compiler refuses."""
-    refused = compiler_refusal(info) if info.fp64 else None
+def device_line(info: DeviceInfo, probe: bool = True) -> str:
+    """The device's label, and why it is passed over where it is; without probe, only a refusal already
+    known (a request that must not wait on a build: the service's /v1/info)."""
+    if not info.fp64:
+        refused: str | None = "no fp64"
+    else:
+        refused = compiler_refusal(info) if probe else _REFUSALS.get(info.index)
     return info.label if refused is None else f"{info.label}: not usable: {refused}"
 
 
 def _none_usable(found: list[DeviceInfo]) -> str:
     if not any(d.fp64 for d in found):
         return _no_fp64(found)
-    refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in found if d.fp64)
+    refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in _preferred(found))
     return f"no OpenCL device here builds whitecap's kernels: {refused}"
 
 
@@ -190,9 +204,12 @@ def build_source(context: cl.Context, source: str, options: list[str]) -> cl.Pro
     progress and vectoriser remarks on success, which pyopencl would raise as a CompilerWarning."""
     cache = cache_dir()
     cache.mkdir(parents=True, exist_ok=True)
-    with warnings.catch_warnings():
+    with _QUIET, warnings.catch_warnings():
         warnings.simplefilter("ignore", cl.CompilerWarning)
         return cl.Program(context, source).build(options=options, cache_dir=str(cache))
+
+
+_QUIET = threading.Lock()  # the warnings filters are the process's: one build changes them at a time
 
 
 class HostMemory:

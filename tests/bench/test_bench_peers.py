@@ -7,7 +7,7 @@ import pytest
 from whitecap import Ocean, SeaState
 from whitecap.bench.errors import same_grid_errors
 from whitecap.bench.peers import PLAIN_OUTPUTS, FFTWTransform, NumpyTransform, Peer, available_peers
-from whitecap.runtime import list_devices
+from whitecap.runtime import usable_devices
 
 SEA = SeaState(spectrum="jonswap", wind_speed=14.0, fetch=8e4)
 T = 25.0
@@ -42,7 +42,7 @@ def test_pyfftw_peer_agrees_when_installed(reference):
 
 
 def test_every_available_peer_computes_the_frame(reference):
-    peers, missing = available_peers([d for d in list_devices() if d.fp64])
+    peers, missing = available_peers(usable_devices())
     names = {p.name for p in peers}
     assert {"numpy float64", "numpy complex64"} <= names
     for line in missing:  # each absent peer says what it is and how to get it

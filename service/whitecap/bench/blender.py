@@ -12,6 +12,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 from dataclasses import dataclass
 
 from whitecap.bench.run import installed
@@ -98,7 +99,8 @@ def blender_bake(resolution: int, frames: int) -> BlenderBake:
     if report["files"] < frames or fps is None:
         return BlenderBake(size, None, f"failed: {report['files']} of {frames} frames baked "
                                        f"(none for {STALL_S:g} s)")
-    cpu_ms = cpu_per_frame_ms(report.get("cpu", []))  # from its first frame on: start-up left out
+    # from its first frame on (start-up left out), in time.process_time's steps, not clock ticks
+    cpu_ms = cpu_per_frame_ms(report.get("cpu", []), time.get_clock_info("process_time").resolution)
     cpu = "" if cpu_ms is None else f", {cpu_ms:.1f} ms of CPU per frame"
     return BlenderBake(size, fps, f"Blender {report['version']} Ocean bake, disp + normal + foam RGBA half ZIP "
                                   f"(no fsync; whitecap's bake fsyncs every file); {1e3 / fps:.1f} ms/frame{cpu} "

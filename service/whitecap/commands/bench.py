@@ -23,7 +23,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     bench.add_argument("--outputs", type=_outputs, metavar="SETS",
                        help=f"output sets from {_join(OUTPUT_SETS)} (default all of them)")
     bench.add_argument("--device", action="append", dest="devices", metavar="DEVICE",
-                       help="OpenCL device to bench (repeatable; default every device with fp64)")
+                       help="OpenCL device to bench (repeatable; default every usable device: fp64, its compiler builds)")
     bench.add_argument("--no-reference", action="store_true", help="do not time the float64 backend")
     bench.add_argument("--no-peers", action="store_true", help="do not run the NumPy/pyFFTW/pyvkfft peers")
     bench.add_argument("--time", type=float, default=100.0, metavar="S",

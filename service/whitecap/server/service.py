@@ -136,7 +136,7 @@ class Service:
             return [self.device_label()]
         from whitecap.runtime import device_line, list_devices
 
-        return [device_line(d) for d in list_devices()]
+        return [device_line(d, probe=False) for d in list_devices()]  # on the event loop: no build here
 
     def info(self) -> dict:
         ocean = self.sim.ocean()
