@@ -8,9 +8,10 @@
 /* (A, B, C, D) of cascades first ... first + count - 1 at their own texels, the horizontal part of the
    displacement's gradient (normals.h): 4 planes of N * N floats per cascade in texels. Global size
    (N / WC_LANES, N, count). */
-__kernel void texel_strain(__global const float* fields, const int cascade_stride, __constant cascade_grid* grids,
-                           const int first, __constant int* slots, const float chop, const int spectral,
-                           __global float* texels) {
+__kernel WC_TEXELS
+void texel_strain(__global const float* fields, const int cascade_stride, __constant cascade_grid* grids,
+                  const int first, __constant int* slots, const float chop, const int spectral,
+                  __global float* texels) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), c = get_global_id(2);
     size_t plane = (size_t)WC_N * WC_N;
     gradient g = surface_gradient(fields + (size_t)c * cascade_stride, slots, iy, x, chop, grids[first + c].spacing,
@@ -46,8 +47,9 @@ inline float4 resampled(__global const float* planes, double ratio, int ix, int 
 /* The texel strain of cascades first ... first + count - 1 (texels, as texel_strain wrote it) at cascade 0's
    grid points, summed finest first into strain, added to what it holds unless `fresh`. A cascade on cascade 0's
    own grid (ratio 1) is its texels, bit for bit. Global size (N / WC_LANES, N). */
-__kernel void summed_strain(__global const float* texels, __constant cascade_grid* grids, const int first,
-                            const int count, const int fresh, __global float* strain) {
+__kernel WC_TEXELS
+void summed_strain(__global const float* texels, __constant cascade_grid* grids, const int first,
+                   const int count, const int fresh, __global float* strain) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1);
     size_t i = (size_t)iy * WC_N + x, plane = (size_t)WC_N * WC_N;
     real sum[4];
@@ -73,8 +75,9 @@ __kernel void summed_strain(__global const float* texels, __constant cascade_gri
 }
 
 /* modes[c]: 0 skip, 1 continue F = max(a F, s), 2 restart F = s. Global size (N / WC_LANES, N). */
-__kernel void accumulate_foam(__global const float* strain, const float2 range, const float decay, const int2 modes,
-                              __global float* history0, __global float* history1) {
+__kernel WC_TEXELS
+void accumulate_foam(__global const float* strain, const float2 range, const float decay, const int2 modes,
+                     __global float* history0, __global float* history1) {
     int i = get_global_id(1) * WC_N + get_global_id(0) * WC_LANES;
     real source = breaking(whole_jacobian(strain, i), range);
     if (modes.x)

@@ -129,4 +129,9 @@ typedef double dreal;
 #define clamp_real clamp
 #endif
 
+/* A per-texel kernel whose work-item takes WC_LANES texels as one `real`: told so, a compiler that also
+   vectorises across work-items (Intel's CPU runtime: 16 work-items of float8 by gathers and scatters, 3-6x
+   slower) leaves it as written. PoCL takes the hint and changes nothing. */
+#define WC_TEXELS __attribute__((vec_type_hint(real)))
+
 #endif

@@ -44,12 +44,13 @@ inline void store3(__global float* out, size_t i, vec3 v, int as_half) {
 
 /* foam_mix = (a_t, w0, w1): foam = max(a_t (w0 F0 + w1 F1), s(J(t))), J of the whole surface's strain (foam.h),
    on cascade 0 alone. Cascade first + c reads fields + c cascade_stride. */
-__kernel void assemble_surface(__global const float* fields, const int cascade_stride, __constant cascade_grid* grids,
-                               const int first, __constant int* slots, const float chop, const int spectral,
-                               const int outputs, const int as_half, const float2 range, const float4 foam_mix,
-                               __global const float* strain, __global const float* history0,
-                               __global const float* history1, __global float* height, __global float* displacement,
-                               __global float* normal, __global float* jacobian, __global float* foam) {
+__kernel WC_TEXELS
+void assemble_surface(__global const float* fields, const int cascade_stride, __constant cascade_grid* grids,
+                      const int first, __constant int* slots, const float chop, const int spectral,
+                      const int outputs, const int as_half, const float2 range, const float4 foam_mix,
+                      __global const float* strain, __global const float* history0,
+                      __global const float* history1, __global float* height, __global float* displacement,
+                      __global float* normal, __global float* jacobian, __global float* foam) {
     int x = get_global_id(0) * WC_LANES, iy = get_global_id(1), c = get_global_id(2), i = iy * WC_N + x;
     size_t at = (size_t)c * WC_N * WC_N; /* this cascade's first texel in the outputs */
     fields += (size_t)c * cascade_stride;

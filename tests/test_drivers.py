@@ -9,11 +9,11 @@ import pytest
 from whitecap.bake.options import BakeOptions
 from whitecap.bake.run import bake
 from whitecap.config import load_config
-from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, environment_drivers, install_prefixes,
-                              register_environment_drivers, refusal, vendor_libraries, with_drivers)
+from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, INTEL_LOCAL_MEMORY, environment_drivers,
+                              install_prefixes, register_environment_drivers, refusal, vendor_libraries, with_drivers)
 from whitecap.runtime import (KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
                               device_line, list_devices, usable_devices)
-from whitecap.strategies import STRATEGIES
+from whitecap.strategies import STRATEGIES, choose_strategy
 
 REPO = Path(__file__).resolve().parents[1]
 # what PoCL 3.0's compiler says on a CPU its LLVM 14 does not know (an AMD Zen 5 here)
@@ -37,10 +37,10 @@ def test_the_environments_drivers_follow_those_the_user_named_once_each(tmp_path
     environ = {"OCL_ICD_FILENAMES": "/opt/a.so"}
     register_environment_drivers(environ, [tmp_path], [])
     register_environment_drivers(environ, [tmp_path], [])
-    assert environ == {"OCL_ICD_FILENAMES": f"/opt/a.so:{driver}"}
-    untouched: dict[str, str] = {}
-    register_environment_drivers(untouched, [tmp_path / "empty"], [])
-    assert untouched == {}
+    assert environ == {"OCL_ICD_FILENAMES": f"/opt/a.so:{driver}", INTEL_LOCAL_MEMORY[0]: INTEL_LOCAL_MEMORY[1]}
+    nothing_to_add: dict[str, str] = {INTEL_LOCAL_MEMORY[0]: "512KB"}  # the user's own setting stays
+    register_environment_drivers(nothing_to_add, [tmp_path / "empty"], [])
+    assert nothing_to_add == {INTEL_LOCAL_MEMORY[0]: "512KB"}
 
 
 def test_a_driver_named_already_by_another_path_or_by_the_loaders_vendor_files_is_not_added_twice(tmp_path):
@@ -117,10 +117,14 @@ def test_a_refused_device_is_passed_over_by_default_and_refused_by_name():
             choose_device(None)
 
 
-def test_the_environments_intel_runtime_reaches_the_loader():
+def test_the_environments_intel_runtime_reaches_the_loader_with_room_for_the_lanes_fft():
     if not environment_drivers(install_prefixes()):
         pytest.skip("no OpenCL driver library in this environment's lib folder (whitecap's intel-cpu extra)")
-    assert any(d.platform.startswith("Intel") for d in list_devices())
+    intel = [d for d in list_devices() if d.platform.startswith("Intel")]
+    assert intel
+    for info in intel:  # the lanes FFT's lines at N = 2048 fit its local memory, and it is the CPU's choice there
+        assert info.device.local_mem_size >= 2 << 20
+        assert choose_strategy(info, 2048).name == "lanes"
 
 
 def test_a_bake_on_a_device_it_cannot_use_leaves_its_folder_untouched(tmp_path):

@@ -96,3 +96,18 @@ def test_host_outputs_recycle_memory_only_once_no_array_holds_it(device):
     assert third.ctypes.data == address
     assert third.ctypes.data % (runtime.info.device.mem_base_addr_align // 8) == 0
     third[...] = 1.0  # writable
+
+
+def test_a_cache_entry_another_process_is_rewriting_is_built_anew(device, monkeypatch, tmp_path):
+    """Two processes on one kernel cache (pytest's workers, a bake's): one may meet an entry the other has
+    not finished. The build goes on from source, without a warning (an error under pytest here)."""
+    monkeypatch.setenv("WHITECAP_CACHE_DIR", str(tmp_path))
+    info = choose_device(device)[0]
+    source = "__kernel void twice(__global float *x) { x[get_global_id(0)] *= 2.0f; }"
+    build_source(Runtime(info).context, source, [])
+    entries = [path for path in tmp_path.rglob("info")]
+    if not entries:
+        pytest.skip(f"{info.platform} keeps its own build cache: pyopencl writes none")
+    for path in entries:
+        path.unlink()  # as an entry whose writer has made its folder and not yet its info file
+    assert build_source(Runtime(info).context, source, []).all_kernels()

@@ -13,6 +13,10 @@ from pathlib import Path
 # (OCL_ICD_FILENAMES, read by ocl-icd and the Khronos loader alike, ':'-separated).
 ENVIRONMENT_DRIVERS = ("libintelocl.so",)  # Intel's OpenCL CPU runtime (intel-opencl-rt)
 CPU_FALLBACK = ("intel-opencl-rt", "intel-cmplr-lib-rt")  # whitecap's `intel-cpu` extra
+# Intel's CPU runtime offers 256 KiB of local memory by default; the lanes FFT keeps its lines there,
+# WC_PLANES x N x 64 bytes (320 KiB at N = 1024, 1.25 MiB at 4096), and would fall back to the groups FFT
+# (about 11x slower on a CPU) from N = 1024. Its own setting, read when it starts, raises the limit.
+INTEL_LOCAL_MEMORY = ("CL_CONFIG_CPU_FORCE_LOCAL_MEM_SIZE", "2MB")
 
 # PoCL passes the host CPU's LLVM name to its compiler; an LLVM older than the CPU names it 'generic',
 # which the compiler then refuses (PoCL 3.0 on LLVM 14 and AMD Zen 5, for one).
@@ -63,7 +67,9 @@ def vendor_libraries(folder: Path = Path("/etc/OpenCL/vendors")) -> list[str]:
 
 def register_environment_drivers(environ: MutableMapping[str, str] = os.environ,
                                  prefixes: list[Path] | None = None, vendors: list[str] | None = None) -> None:
-    """Hands the drivers pip installed to the ICD loader; before its first platform query."""
+    """Hands the drivers pip installed to the ICD loader, and Intel's CPU runtime its local memory (unless
+    the user set it); before the loader's first platform query."""
+    environ.setdefault(*INTEL_LOCAL_MEMORY)  # read by an Intel CPU runtime however it is installed
     drivers = environment_drivers(install_prefixes() if prefixes is None else prefixes)
     if not drivers:
         return

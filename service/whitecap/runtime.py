@@ -17,6 +17,9 @@ from whitecap.drivers import PROBE_SOURCE, refusal, register_environment_drivers
 from whitecap.errors import KernelBuildError, NoDeviceError
 
 register_environment_drivers()  # before the ICD loader's first platform query
+# pyopencl reads this unguarded where its kernel cache fails (a KeyError in place of its own fallback:
+# a warning and a build from source)
+os.environ.setdefault("PYOPENCL_CACHE_FAILURE_FATAL", "")
 
 KINDS = ("gpu", "cpu", "other")  # the default's order of preference
 PREFERRED_CPU_PLATFORM = "Portable Computing Language"  # PoCL, where another CPU driver is there too
@@ -206,6 +209,8 @@ def build_source(context: cl.Context, source: str, options: list[str]) -> cl.Pro
     cache.mkdir(parents=True, exist_ok=True)
     with _QUIET, warnings.catch_warnings():
         warnings.simplefilter("ignore", cl.CompilerWarning)
+        # another process writing the same entry meanwhile: pyopencl drops it and builds anew
+        warnings.filterwarnings("ignore", "PyOpenCL encountered an invalid info file", UserWarning)
         return cl.Program(context, source).build(options=options, cache_dir=str(cache))
 
 
