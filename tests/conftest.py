@@ -12,7 +12,7 @@ import os
 import pytest
 from hypothesis import HealthCheck, settings
 
-from whitecap.runtime import compiler_refusal, list_devices, usable_devices
+from whitecap.runtime import device_line, list_devices, usable_devices
 from whitecap.strategies import runnable_strategies
 
 LARGEST_TESTED_SIZE = 2048
@@ -53,8 +53,8 @@ def pytest_report_header() -> list[str]:
     lines = [f"OpenCL, tested: {d.label}" for d in DEVICES]
     for d in list_devices():
         if d.index not in tested:
-            why = "no fp64" if not d.fp64 else compiler_refusal(d) or "not in WHITECAP_TEST_DEVICES"
-            lines.append(f"OpenCL, left out: {d.label}: {why}")
+            line = device_line(d)
+            lines.append(f"OpenCL, left out: {line if line != d.label else f'{line}: not in WHITECAP_TEST_DEVICES'}")
     return lines
 
 

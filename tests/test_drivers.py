@@ -11,7 +11,7 @@ from whitecap.bake.run import bake
 from whitecap.config import load_config
 from whitecap.drivers import (CPU_FALLBACK, ENVIRONMENT_DRIVERS, INTEL_LOCAL_MEMORY, environment_drivers,
                               install_prefixes, register_environment_drivers, refusal, vendor_libraries, with_drivers)
-from whitecap.runtime import (KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
+from whitecap.runtime import (KINDS, KernelBuildError, NoDeviceError, build_program, choose_device, compiler_refusal,
                               device_line, list_devices, usable_devices)
 from whitecap.strategies import STRATEGIES, choose_strategy
 
@@ -91,7 +91,9 @@ def test_the_probe_agrees_with_the_kernels_on_every_device():
         with pytest.raises(KernelBuildError) as error:
             build_program(info, ("surface.cl",), defines)
         assert said == refusal(error.value.log, info.driver)
-    assert usable_devices() == [d for d in usable_devices() if compiler_refusal(d) is None]
+    usable = usable_devices()  # every one the probe passes, in the default's order of kinds
+    assert {d.index for d in usable} == {d.index for d in checked if compiler_refusal(d) is None}
+    assert [KINDS.index(d.kind) for d in usable] == sorted(KINDS.index(d.kind) for d in usable)
 
 
 def test_a_refused_device_is_passed_over_by_default_and_refused_by_name():

@@ -99,7 +99,7 @@ def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
             "no OpenCL device found: install an OpenCL driver, e.g. `pip install pocl-binary-distribution`"
         )
     if spec is None:
-        chosen = next((d for d in _preferred(found) if compiler_refusal(d) is None), None)
+        chosen = _first_usable(found)
         if chosen is None:
             raise NoDeviceError(_none_usable(found))
         return chosen, f"default: the first {chosen.kind} device with fp64"
@@ -111,11 +111,20 @@ def choose_device(spec: str | None = None) -> tuple[DeviceInfo, str]:
         raise NoDeviceError(f"device={spec!r} matches no OpenCL device; found: {labels}")
     if not any(d.fp64 for d in matching):
         raise NoDeviceError(_no_fp64(matching))
-    chosen = next((d for d in _preferred(matching) if compiler_refusal(d) is None), None)
+    chosen = _first_usable(matching)
     if chosen is None:
-        refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in _preferred(matching))
-        raise NoDeviceError(f"device={spec!r} matches no device whose compiler builds whitecap's kernels: {refused}")
+        raise NoDeviceError(f"device={spec!r} matches no device whose compiler builds whitecap's kernels: "
+                            f"{_refusals(matching)}")
     return chosen, f"chosen by device={spec!r}"
+
+
+def _first_usable(found: list[DeviceInfo]) -> DeviceInfo | None:
+    """The first in the default's order whose compiler builds; those after it are not probed."""
+    return next((d for d in _preferred(found) if compiler_refusal(d) is None), None)
+
+
+def _refusals(found: list[DeviceInfo]) -> str:
+    return "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in _preferred(found))
 
 
 _REFUSALS: dict[str, str | None] = {}
@@ -150,8 +159,7 @@ def device_line(info: DeviceInfo, probe: bool = True) -> str:
 def _none_usable(found: list[DeviceInfo]) -> str:
     if not any(d.fp64 for d in found):
         return _no_fp64(found)
-    refused = "; ".join(f"{d.label}: {compiler_refusal(d)}" for d in _preferred(found))
-    return f"no OpenCL device here builds whitecap's kernels: {refused}"
+    return f"no OpenCL device here builds whitecap's kernels: {_refusals(found)}"
 
 
 def _no_fp64(devices: list[DeviceInfo]) -> str:
